@@ -1,0 +1,25 @@
+"""slabtrack: coupled vehicle - floating slab track dynamics by the finite element method.
+
+>>> import slabtrack
+>>> result = slabtrack.simulate(slabtrack.load_config(preset="paper"))  # doctest: +SKIP
+>>> result.summary()  # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+__version__ = "0.1.0"
+
+from .config import PRESETS as presets  # noqa: E402
+from .config import ConfigError, SimulationConfig, load_config  # noqa: E402
+from .results import Result  # noqa: E402
+from .simulate import simulate  # noqa: E402
+
+__all__ = [
+    "ConfigError",
+    "Result",
+    "SimulationConfig",
+    "__version__",
+    "load_config",
+    "presets",
+    "simulate",
+]

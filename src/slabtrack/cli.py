@@ -1,0 +1,181 @@
+"""Command line: ``slabtrack run``, ``slabtrack config show`` (thin layer over the API).
+
+Expected errors print one or a few lines on stderr and exit with status 2
+(bad input) or 1 (a run that failed); ``--debug`` shows the traceback.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+app = typer.Typer(
+    add_completion=False,
+    no_args_is_help=False,
+    help="Coupled vehicle - floating slab track dynamics (FEM, Newmark, Hertz contact).",
+    pretty_exceptions_enable=False,
+)
+config_app = typer.Typer(help="Show configurations.", add_completion=False)
+app.add_typer(config_app, name="config")
+
+out = Console()
+err = Console(stderr=True)
+
+BAD_INPUT, FAILED = 2, 1
+_state = {"debug": False}
+
+
+class CliError(Exception):
+    """An expected error: message for the user and the exit status."""
+
+    def __init__(self, message: str, code: int = BAD_INPUT):
+        super().__init__(message)
+        self.code = code
+
+
+@app.callback()
+def _main(
+    debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks.")] = False,
+) -> None:
+    _state["debug"] = debug
+
+
+def _load(config: Path | None, preset: str | None, assignments: list[str]):  # noqa: ANN202
+    from .config import load_config, parse_assignment
+
+    overrides = dict(parse_assignment(a) for a in assignments)
+    return load_config(config, preset=preset, overrides=overrides)
+
+
+def _check_output(path: Path | None, force: bool) -> None:
+    if path is not None and path.exists() and not force:
+        raise CliError(f"{path} exists; use --force to overwrite it")
+
+
+@app.command("run")
+def run_command(
+    config: Annotated[Path | None, typer.Argument(help="TOML configuration file.")] = None,
+    preset: Annotated[
+        str | None, typer.Option("--preset", "-p", help="paper (default) or hussein-hunt-2006.")
+    ] = None,
+    assignments: Annotated[
+        list[str] | None,
+        typer.Option("--set", "-s", help="Override a value: dotted.key=value (repeatable)."),
+    ] = None,
+    out_file: Annotated[Path | None, typer.Option("--out", "-o", help="Write NetCDF here.")] = None,
+    plot: Annotated[Path | None, typer.Option("--plot", help="Write the figure here.")] = None,
+    force: Annotated[bool, typer.Option("--force", help="Overwrite existing outputs.")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    """Run one simulation (default: the paper's base case) and print its summary."""
+    cfg = _load(config, preset, assignments or [])
+    _check_output(out_file, force)
+    _check_output(plot, force)
+    from .simulate import simulate
+
+    result = _simulate_with_progress(simulate, cfg, quiet)
+    _print_summary(result)
+    if out_file is not None:
+        result.to_netcdf(out_file)
+        out.print(f"results written to {out_file}")
+    if plot is not None:
+        from .results import atomic_write
+
+        atomic_write(plot, result.plot)
+        out.print(f"figure written to {plot}")
+    if not result.success:
+        saved = f"; the {result.dataset.attrs['steps_done']} steps computed are kept"
+        hint = saved + (f" in {out_file}" if out_file else " (use --out FILE.nc to save them)")
+        raise CliError(f"run {result.status}: {result.message}{hint}", FAILED)
+
+
+def _simulate_with_progress(simulate, cfg, quiet: bool):  # noqa: ANN001, ANN202
+    if quiet or not err.is_terminal:
+        return simulate(cfg)
+    from rich.progress import BarColumn, Progress, TimeRemainingColumn
+
+    with Progress(
+        "[progress.description]{task.description}", BarColumn(), "{task.completed}/{task.total}",
+        TimeRemainingColumn(), console=err, transient=True,
+    ) as bar:  # fmt: skip
+        task = bar.add_task("steps", total=None)
+        return simulate(cfg, progress=lambda done, total: bar.update(task, completed=done, total=total))
+
+
+def _print_summary(result) -> None:  # noqa: ANN001
+    attrs = result.dataset.attrs
+    table = Table(title="slabtrack summary (maxima over every time step)")
+    for col in ("sensor x [m]", "rail defl. [mm]", "slab defl. [mm]", "rail M [kN m]",
+                "slab M [kN m]"):  # fmt: skip
+        table.add_column(col, justify="right")
+    for row in result.summary():
+        table.add_row(
+            f"{row['sensor_x']:g}",
+            f"{row['max_rail_deflection'] * 1e3:.4f}",
+            f"{row['max_slab_deflection'] * 1e3:.4f}",
+            f"{row['max_rail_moment'] * 1e-3:.3f}",
+            f"{row['max_slab_moment'] * 1e-3:.3f}",
+        )
+    out.print(table)
+    m = result.metrics()
+    if "max_contact_force" in m:
+        out.print(
+            f"contact force: min {m['min_contact_force'] * 1e-3:.3f} kN, "
+            f"max {m['max_contact_force'] * 1e-3:.3f} kN"
+        )
+    out.print(f"max foundation force: {m['max_foundation_force'] * 1e-3:.3f} kN")
+    out.print(
+        f"{attrs['steps_done']} of {attrs['n_steps']} steps of {attrs['time_step']:g} s, "
+        f"{attrs['track_dofs']} track DOFs + {attrs['vehicle_dofs']} vehicle DOFs; "
+        f"solver {attrs['solver_time']:.3f} s, wall {attrs['wall_time']:.3f} s; status {attrs['status']}"
+    )
+
+
+@config_app.command("show")
+def config_show(
+    preset: Annotated[str | None, typer.Option("--preset", "-p", help="Preset name.")] = None,
+    config: Annotated[Path | None, typer.Argument(help="TOML file to complete.")] = None,
+) -> None:
+    """Print a complete, commented TOML configuration to save and edit."""
+    cfg = _load(config, preset, [])
+    sys.stdout.write(cfg.to_toml())
+
+
+def main() -> None:
+    """Console entry point: map expected errors to one message and an exit status."""
+    from .config import ConfigError
+
+    try:
+        app(standalone_mode=False)
+    except CliError as exc:
+        _fail(str(exc), exc.code)
+    except ConfigError as exc:
+        _fail(str(exc), BAD_INPUT)
+    except FileExistsError as exc:
+        _fail(str(exc), BAD_INPUT)
+    except KeyboardInterrupt:
+        _fail("interrupted", 130)
+    except Exception as exc:  # noqa: BLE001 - last resort: no traceback without --debug
+        import click
+
+        if isinstance(exc, click.exceptions.ClickException):
+            exc.show()
+            sys.exit(BAD_INPUT)
+        if isinstance(exc, click.exceptions.Exit):
+            sys.exit(exc.exit_code)
+        if isinstance(exc, click.exceptions.Abort):
+            _fail("aborted", 130)
+        _fail(f"error: {type(exc).__name__}: {exc}", FAILED)
+    sys.exit(0)
+
+
+def _fail(message: str, code: int) -> None:
+    if _state["debug"]:
+        raise
+    err.print(message, markup=False, highlight=False)
+    sys.exit(code)

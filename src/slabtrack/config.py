@@ -1,0 +1,643 @@
+"""Validated, frozen configuration of a slabtrack simulation.
+
+A configuration is a TOML file with the sections ``[track]``, ``[rail]``,
+``[pads]``, ``[slab]``, ``[bearings]``, ``[vehicle]``, ``[contact]``,
+``[irregularity]``, ``[solver]`` and ``[output]``.  Every physical value is a
+number in SI units or a string with units (``"80 km/h"``), converted once
+here.  Unknown keys are errors, with a suggestion.  The defaults are the
+paper's base case (MODEL.md 7.2).
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import json
+import math
+import tomllib
+from functools import partial
+from importlib import resources
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    ValidationError,
+    model_validator,
+)
+
+from .units import to_si
+
+G = 9.81
+"""Gravitational acceleration [m/s^2]."""
+
+PRESETS = ("paper", "hussein-hunt-2006")
+"""Names of the shipped presets (``src/slabtrack/presets/*.toml``)."""
+
+
+class ConfigError(ValueError):
+    """A configuration that cannot be used; ``problems`` lists (key, value, message)."""
+
+    def __init__(self, problems: list[tuple[str, Any, str]]):
+        self.problems = problems
+        lines = [f"{key} = {value!r}: {message}" for key, value, message in problems]
+        super().__init__("invalid configuration:\n  " + "\n  ".join(lines))
+
+
+class _Unit:
+    """Metadata marker carrying a field's SI unit (read by the TOML writer)."""
+
+    def __init__(self, unit: str):
+        self.unit = unit
+
+
+def _quantity(unit: str) -> Any:
+    return Annotated[float, _Unit(unit), BeforeValidator(partial(to_si, unit=unit))]
+
+
+def _quantity_list(unit: str) -> Any:
+    def convert(values: Any) -> Any:
+        if not isinstance(values, list | tuple):
+            raise ValueError(f"expected a list of quantities in {unit}, got {values!r}")
+        return [to_si(v, unit) for v in values]
+
+    return Annotated[list[float], _Unit(unit), BeforeValidator(convert)]
+
+
+Length = _quantity("m")
+Mass = _quantity("kg")
+Speed = _quantity("m/s")
+Time = _quantity("s")
+Frequency = _quantity("Hz")
+BendingStiffness = _quantity("N*m^2")
+MassPerLength = _quantity("kg/m")
+LayerStiffness = _quantity("N/m^2")
+LayerDamping = _quantity("N*s/m^2")
+Stiffness = _quantity("N/m")
+Damping = _quantity("N*s/m")
+Inertia = _quantity("kg*m^2")
+Force = _quantity("N")
+HertzCoefficient = _quantity("N/m^1.5")
+Angle = _quantity("rad")
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+Layout = Literal["continuous", "discrete"]
+
+
+class TrackConfig(_Section):
+    """Geometry and mesh of the finite track."""
+
+    length: Length = Field(50.0, gt=0, description="track length L [m]")
+    element_length: Length = Field(0.5, gt=0, description="beam element length l [m]")
+    ends: Literal["free", "pinned", "clamped"] = Field(
+        "free", description="end conditions of rail and slab: free, pinned or clamped"
+    )
+
+    @property
+    def n_elements(self) -> int:
+        """Number of elements ``L / l``."""
+        return round(self.length / self.element_length)
+
+
+class RailConfig(_Section):
+    """The rail beam (all rails the 2-D model stands for)."""
+
+    bending_stiffness: BendingStiffness = Field(6.65e6, gt=0, description="EI1 [N m^2]")
+    mass: MassPerLength = Field(60.34, gt=0, description="mass per length m1 [kg/m]")
+
+
+class PadsConfig(_Section):
+    """Rail pads between rail and slab, per metre of track."""
+
+    stiffness: LayerStiffness = Field(40e6, gt=0, description="k1 [N/m per m of track]")
+    damping: LayerDamping = Field(6.3e3, ge=0, description="c1 [N s/m per m of track]")
+    layout: Layout = Field(
+        "continuous",
+        description="continuous layer, or discrete pads of k1*spacing, c1*spacing",
+    )
+    spacing: Length = Field(0.6, gt=0, description="fastener spacing for discrete pads [m]")
+
+
+class SlabConfig(_Section):
+    """The floating slab; EI and mass scale with thickness from the reference thickness."""
+
+    reference_bending_stiffness: BendingStiffness = Field(
+        233.3e6, gt=0, description="EI2 at the reference thickness [N m^2]"
+    )
+    reference_mass: MassPerLength = Field(
+        3500.0, gt=0, description="m2 at the reference thickness [kg/m]"
+    )
+    reference_thickness: Length = Field(0.3, gt=0, description="thickness d0 of the EI2, m2 above [m]")
+    thickness: Length = Field(0.3, gt=0, description="slab thickness d: EI2 ~ d^3, m2 ~ d [m]")
+    segment_length: Length = Field(
+        0.0, ge=0, description="length of discontinuous slab segments [m]; 0: continuous slab"
+    )
+
+    @property
+    def bending_stiffness(self) -> float:
+        """EI2 at the slab thickness [N m^2]."""
+        return self.reference_bending_stiffness * (self.thickness / self.reference_thickness) ** 3
+
+    @property
+    def mass(self) -> float:
+        """m2 at the slab thickness [kg/m]."""
+        return self.reference_mass * self.thickness / self.reference_thickness
+
+
+class BearingsConfig(_Section):
+    """Slab bearings between slab and the tunnel floor, per metre of track."""
+
+    stiffness: LayerStiffness = Field(50e6, gt=0, description="k2 [N/m per m of track]")
+    damping: LayerDamping = Field(41.8e3, ge=0, description="c2 [N s/m per m of track]")
+    layout: Layout = Field(
+        "continuous",
+        description="continuous layer, or discrete bearings of k2*spacing, c2*spacing",
+    )
+    spacing: Length = Field(1.0, gt=0, description="bearing spacing for discrete bearings [m]")
+
+
+class VehicleConfig(_Section):
+    """The moving load: a train of 10-DOF vehicles, or prescribed moving forces.
+
+    Default data: the Manchester benchmark vehicle (Iwnicki 1998, Vehicle System
+    Dynamics 30:295-313) reduced to 2-D by summing both sides (MODEL.md 3).
+    """
+
+    model: Literal["manchester", "moving_load"] = Field(
+        "manchester", description="manchester: 10-DOF vehicles; moving_load: constant forces"
+    )
+    speed: Speed = Field(80 / 3.6, ge=0, description="constant speed v [m/s]")
+    axle_load: Mass = Field(
+        11000.0,
+        ge=0,
+        description="axle load [kg]; the car body mass and pitch inertia are scaled to give it; "
+        "0 keeps the vehicle data as given",
+    )
+    count: int = Field(1, ge=1, le=64, description="number of vehicles in the train")
+    spacing: Length = Field(
+        0.0, ge=0, description="distance between the centres of consecutive vehicles [m]"
+    )
+    start_position: Length = Field(
+        1.0, ge=0, description="position of the rearmost axle (or load) at t = 0 [m]"
+    )
+    end_position: Length = Field(
+        0.0,
+        ge=0,
+        description="position of the leading axle (or load) when the run ends [m]; "
+        "0: track length minus start_position",
+    )
+    car_body_mass: Mass = Field(32000.0, gt=0, description="Mc [kg] (before axle-load scaling)")
+    car_body_pitch_inertia: Inertia = Field(1.97e6, gt=0, description="Jc [kg m^2]")
+    bogie_mass: Mass = Field(2615.0, gt=0, description="Mt [kg]")
+    bogie_pitch_inertia: Inertia = Field(1476.0, gt=0, description="Jt [kg m^2]")
+    wheelset_mass: Mass = Field(1813.0, gt=0, description="Mw [kg]")
+    primary_stiffness: Stiffness = Field(2.4e6, gt=0, description="Kp per wheelset [N/m]")
+    primary_damping: Damping = Field(8e3, ge=0, description="Cp per wheelset [N s/m]")
+    secondary_stiffness: Stiffness = Field(0.86e6, gt=0, description="Ks per bogie [N/m]")
+    secondary_damping: Damping = Field(40e3, ge=0, description="Cs per bogie [N s/m]")
+    bogie_semi_spacing: Length = Field(9.5, gt=0, description="lc: half the bogie centre distance [m]")
+    semi_wheelbase: Length = Field(1.28, gt=0, description="lt: half the bogie wheelbase [m]")
+    loads: _quantity_list("N") = Field(
+        [1000.0], description="moving_load model: magnitudes of the moving forces [N]"
+    )
+    load_offsets: _quantity_list("m") = Field(
+        [0.0], description="moving_load model: position of each force behind the first [m]"
+    )
+    load_frequency: Frequency = Field(
+        0.0, ge=0, description="moving_load model: forces vary as cos(2 pi f t) [Hz]"
+    )
+
+    @property
+    def natural_axle_load(self) -> float:
+        """(Mc + 2 Mt + 4 Mw) / 4 of the unscaled data [kg]."""
+        return (self.car_body_mass + 2 * self.bogie_mass + 4 * self.wheelset_mass) / 4
+
+    @property
+    def car_body_scale(self) -> float:
+        """Factor on Mc and Jc that gives the requested axle load (1 when axle_load = 0)."""
+        if self.axle_load == 0:
+            return 1.0
+        return (4 * self.axle_load - 2 * self.bogie_mass - 4 * self.wheelset_mass) / (
+            self.car_body_mass
+        )
+
+    @property
+    def vehicle_length(self) -> float:
+        """Distance between the first and the last axle of one vehicle [m]."""
+        return 2 * (self.bogie_semi_spacing + self.semi_wheelbase)
+
+    @property
+    def axle_spread(self) -> float:
+        """Distance between the leading and the rearmost axle or load of the train [m]."""
+        if self.model == "moving_load":
+            return max(self.load_offsets) - min(self.load_offsets)
+        return self.vehicle_length + (self.count - 1) * self.spacing
+
+
+class ContactConfig(_Section):
+    """Wheel-rail contact: nonlinear Hertz spring per wheel (MODEL.md 4)."""
+
+    wheel_radius: Length = Field(0.46, gt=0, description="wheel rolling radius R [m]")
+    profile: Literal["new", "worn"] = Field(
+        "new", description="wheel profile for G(R): new conical or worn tread"
+    )
+    coefficient: HertzCoefficient = Field(
+        0.0, ge=0, description="Hertz constant C_H per wheel [N/m^1.5]; 0: from R and profile"
+    )
+    wheels_per_axle: int = Field(
+        2, ge=1, le=2, description="wheels in parallel per axle: 2 (whole track) or 1 (one rail)"
+    )
+
+
+IrregularityType = Literal[
+    "smooth", "harmonic", "cosine_dip", "cosine_bump", "dipped_joint", "fra", "german", "csv"
+]
+
+
+class IrregularityConfig(_Section):
+    """Vertical rail surface irregularity r(x), positive downward (MODEL.md 5)."""
+
+    type: IrregularityType = Field("smooth", description="kind of irregularity")
+    amplitude: Length = Field(0.0, ge=0, description="harmonic: amplitude [m]")
+    wavelength: Length = Field(1.0, gt=0, description="harmonic: wavelength [m]")
+    depth: Length = Field(0.0, ge=0, description="cosine dip/bump: depth or height [m]")
+    length: Length = Field(1.0, gt=0, description="cosine dip/bump, dipped joint: length [m]")
+    position: Length = Field(25.0, ge=0, description="defect start (cosine) or centre (joint) [m]")
+    angle: Angle = Field(0.0, ge=0, description="dipped joint: total dip angle [rad]")
+    track_class: int = Field(4, ge=1, le=6, description="fra: US FRA track class 1..6")
+    level: Literal["low", "high"] = Field("low", description="german: low or high disturbance")
+    wavelength_min: Length = Field(1.0, gt=0, description="random: shortest wavelength [m]")
+    wavelength_max: Length = Field(80.0, gt=0, description="random: longest wavelength [m]")
+    n_waves: int = Field(2000, ge=1, le=100000, description="random: number of harmonics")
+    seed: int = Field(0, ge=0, description="random: seed of the phases")
+    file: str = Field("", description="csv: path of a profile with columns x [m], r [m]")
+
+
+class SolverConfig(_Section):
+    """Time integration (Newmark) and contact iteration settings."""
+
+    time_step: Time = Field(1e-4, gt=0, description="Newmark time step dt [s]")
+    beta: float = Field(0.25, gt=0, le=0.5, description="Newmark beta (1/4: average acceleration)")
+    gamma: float = Field(0.5, ge=0.5, le=1.0, description="Newmark gamma (1/2: no numerical damping)")
+    duration: Time = Field(
+        0.0, ge=0, description="simulated time [s]; 0: until the leading axle reaches end_position"
+    )
+    contact_tolerance: float = Field(
+        1e-12, gt=0, lt=1e-3, description="Newton tolerance on the Hertz compression (relative)"
+    )
+    max_iterations: int = Field(50, ge=1, le=1000, description="Newton iterations per step")
+    backend: Literal["numba", "python"] = Field(
+        "numba", description="numba: compiled step loop; python: the same loop, interpreted"
+    )
+
+
+class OutputConfig(_Section):
+    """What is recorded."""
+
+    sensors: _quantity_list("m") = Field(
+        [], description="sensor positions along the track [m]; empty: mid-track"
+    )
+    sample_interval: Time = Field(
+        0.0, ge=0, description="output sampling interval [s]; 0: every time step"
+    )
+
+
+class SimulationConfig(_Section):
+    """The complete configuration of one run."""
+
+    track: TrackConfig = TrackConfig()
+    rail: RailConfig = RailConfig()
+    pads: PadsConfig = PadsConfig()
+    slab: SlabConfig = SlabConfig()
+    bearings: BearingsConfig = BearingsConfig()
+    vehicle: VehicleConfig = VehicleConfig()
+    contact: ContactConfig = ContactConfig()
+    irregularity: IrregularityConfig = IrregularityConfig()
+    solver: SolverConfig = SolverConfig()
+    output: OutputConfig = OutputConfig()
+
+    @model_validator(mode="after")
+    def _check_consistency(self) -> SimulationConfig:
+        problems = _consistency_problems(self)
+        if problems:
+            raise _Problems(problems)
+        return self
+
+    # ---- derived values -------------------------------------------------
+    @property
+    def sensors(self) -> list[float]:
+        """Sensor positions [m] (mid-track when none are given)."""
+        return list(self.output.sensors) or [self.track.length / 2]
+
+    @property
+    def end_position(self) -> float:
+        """Position of the leading axle or load at the end of the run [m]."""
+        return self.vehicle.end_position or (self.track.length - self.vehicle.start_position)
+
+    @property
+    def duration(self) -> float:
+        """Simulated time [s]."""
+        if self.solver.duration > 0:
+            return self.solver.duration
+        travel = self.end_position - self.vehicle.start_position - self.vehicle.axle_spread
+        return travel / self.vehicle.speed
+
+    def to_toml(self) -> str:
+        """The complete configuration as commented TOML, in SI units."""
+        return dump_toml(self)
+
+    def digest(self) -> str:
+        """SHA-256 of the configuration's canonical JSON (keys every value)."""
+        text = json.dumps(self.model_dump(mode="json"), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def with_updates(self, updates: dict[str, Any]) -> SimulationConfig:
+        """A validated copy with dotted keys set, e.g. ``{"slab.thickness": 0.2}``."""
+        data = self.model_dump()
+        for key, value in updates.items():
+            _set_dotted(data, key, value)
+        return validate(data)
+
+
+class _Problems(ValueError):
+    """Cross-field problems raised inside the validator (keeps their keys)."""
+
+    def __init__(self, problems: list[tuple[str, Any, str]]):
+        self.problems = problems
+        super().__init__("; ".join(f"{k}: {m}" for k, _, m in problems))
+
+
+def _is_multiple(value: float, step: float) -> bool:
+    n = round(value / step)
+    return n >= 1 and math.isclose(n * step, value, rel_tol=1e-9, abs_tol=1e-12)
+
+
+def _consistency_problems(cfg: SimulationConfig) -> list[tuple[str, Any, str]]:
+    """Checks across fields: geometry that must fit, bands that must be ordered."""
+    p: list[tuple[str, Any, str]] = []
+    trk, veh, irr = cfg.track, cfg.vehicle, cfg.irregularity
+    if not _is_multiple(trk.length, trk.element_length):
+        p.append(
+            (
+                "track.length",
+                trk.length,
+                f"must be a whole number of elements of track.element_length = "
+                f"{trk.element_length} m",
+            )
+        )
+    if trk.element_length > trk.length:
+        p.append(("track.element_length", trk.element_length, "must not exceed track.length"))
+    seg = cfg.slab.segment_length
+    if seg > 0 and not (_is_multiple(seg, trk.element_length) and seg <= trk.length):
+        p.append(
+            (
+                "slab.segment_length",
+                seg,
+                f"must be a whole number of elements ({trk.element_length} m) and at most "
+                "the track length; 0 for a continuous slab",
+            )
+        )
+    for i, x in enumerate(cfg.output.sensors):
+        if not 0 <= x <= trk.length:
+            p.append((f"output.sensors[{i}]", x, f"must lie on the track, 0 .. {trk.length} m"))
+    if veh.model == "manchester":
+        if veh.count > 1 and veh.spacing < veh.vehicle_length:
+            p.append(
+                (
+                    "vehicle.spacing",
+                    veh.spacing,
+                    f"with vehicle.count = {veh.count} the centre distance must be at least "
+                    f"the axle spread of one vehicle, {veh.vehicle_length:g} m",
+                )
+            )
+        if veh.axle_load > 0 and veh.car_body_scale <= 0:
+            p.append(
+                (
+                    "vehicle.axle_load",
+                    veh.axle_load,
+                    f"too small: bogies and wheelsets alone give "
+                    f"{(2 * veh.bogie_mass + 4 * veh.wheelset_mass) / 4:g} kg per axle",
+                )
+            )
+    else:
+        if not veh.loads:
+            p.append(("vehicle.loads", veh.loads, "give at least one moving force"))
+        if len(veh.load_offsets) != len(veh.loads):
+            p.append(
+                (
+                    "vehicle.load_offsets",
+                    veh.load_offsets,
+                    f"needs one offset per load ({len(veh.loads)} loads)",
+                )
+            )
+    rear = veh.start_position
+    front = rear + veh.axle_spread
+    if front > trk.length:
+        p.append(
+            (
+                "vehicle.start_position",
+                rear,
+                f"the train ({veh.axle_spread:g} m of axles) does not fit on the "
+                f"{trk.length:g} m track at the start",
+            )
+        )
+    end = veh.end_position or (trk.length - veh.start_position)
+    if end > trk.length:
+        p.append(("vehicle.end_position", end, f"must lie on the track, 0 .. {trk.length} m"))
+    if cfg.solver.duration == 0:
+        if veh.speed == 0:
+            p.append(
+                ("solver.duration", 0.0, "must be given (> 0) when vehicle.speed is 0")
+            )
+        elif end <= front and front <= trk.length:
+            p.append(
+                (
+                    "vehicle.end_position",
+                    end,
+                    f"must lie ahead of the leading axle's start at {front:g} m "
+                    "(or set solver.duration)",
+                )
+            )
+    elif veh.speed > 0:
+        final_front = front + veh.speed * cfg.solver.duration
+        if final_front > trk.length:
+            p.append(
+                (
+                    "solver.duration",
+                    cfg.solver.duration,
+                    f"the leading axle would run off the track (to x = {final_front:g} m)",
+                )
+            )
+    if irr.type in ("fra", "german") and irr.wavelength_min >= irr.wavelength_max:
+        p.append(
+            (
+                "irregularity.wavelength_min",
+                irr.wavelength_min,
+                f"must be below irregularity.wavelength_max = {irr.wavelength_max} m",
+            )
+        )
+    if irr.type == "csv" and not irr.file:
+        p.append(("irregularity.file", irr.file, "give the path of the CSV profile"))
+    if cfg.output.sample_interval and cfg.output.sample_interval < cfg.solver.time_step * (
+        1 - 1e-9
+    ):
+        p.append(
+            (
+                "output.sample_interval",
+                cfg.output.sample_interval,
+                f"must be at least solver.time_step = {cfg.solver.time_step} s (or 0)",
+            )
+        )
+    return p
+
+
+# ---- loading ------------------------------------------------------------
+def _set_dotted(data: dict, key: str, value: Any) -> None:
+    parts = key.split(".")
+    node = data
+    for part in parts[:-1]:
+        child = node.setdefault(part, {})
+        if not isinstance(child, dict):
+            raise ConfigError([(key, value, f"{part!r} is a value, not a section")])
+        node = child
+    node[parts[-1]] = value
+
+
+def _deep_merge(base: dict, top: dict) -> dict:
+    out = dict(base)
+    for key, value in top.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _deep_merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _known_keys(model: type[BaseModel], loc: tuple) -> list[str]:
+    for part in loc[:-1]:
+        field = model.model_fields.get(str(part))
+        if field is None or not isinstance(field.annotation, type):
+            return []
+        if not issubclass(field.annotation, BaseModel):
+            return []
+        model = field.annotation
+    return list(model.model_fields)
+
+
+def _convert_errors(exc: ValidationError) -> ConfigError:
+    problems: list[tuple[str, Any, str]] = []
+    for err in exc.errors():
+        loc = tuple(err["loc"])
+        ctx_error = err.get("ctx", {}).get("error")
+        if isinstance(ctx_error, _Problems):
+            problems.extend(ctx_error.problems)
+            continue
+        key = ".".join(str(p) for p in loc if not isinstance(p, int))
+        key += "".join(f"[{p}]" for p in loc if isinstance(p, int))
+        message = err["msg"].removeprefix("Value error, ")
+        if err["type"] == "extra_forbidden":
+            known = _known_keys(SimulationConfig, loc)
+            close = difflib.get_close_matches(str(loc[-1]), known, n=1)
+            message = "unknown key" + (f"; did you mean {close[0]!r}?" if close else "")
+            if known:
+                message += f" (known keys: {', '.join(known)})"
+        problems.append((key, err.get("input"), message))
+    return ConfigError(problems)
+
+
+def validate(data: dict) -> SimulationConfig:
+    """Validate a nested dict into a :class:`SimulationConfig`, or raise ConfigError."""
+    try:
+        return SimulationConfig.model_validate(data)
+    except ValidationError as exc:
+        raise _convert_errors(exc) from None
+
+
+def preset_data(name: str) -> dict:
+    """The raw TOML data of a shipped preset."""
+    if name not in PRESETS:
+        close = difflib.get_close_matches(name, PRESETS, n=1)
+        hint = f"; did you mean {close[0]!r}?" if close else ""
+        raise ConfigError([("preset", name, f"unknown preset{hint} (known: {', '.join(PRESETS)})")])
+    text = resources.files("slabtrack.presets").joinpath(f"{name}.toml").read_text()
+    return tomllib.loads(text)
+
+
+def parse_assignment(text: str) -> tuple[str, Any]:
+    """Split ``"section.key=value"``; the value is read as TOML, else as a string."""
+    if "=" not in text:
+        raise ConfigError([(text, text, "expected dotted.key=value")])
+    key, raw = (part.strip() for part in text.split("=", 1))
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key, value
+
+
+def load_config(
+    path: str | Path | None = None,
+    *,
+    preset: str | None = None,
+    overrides: dict[str, Any] | None = None,
+) -> SimulationConfig:
+    """Load a configuration: preset (default ``paper``), then a TOML file, then overrides.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        A TOML file; its values override the preset's.
+    preset : str, optional
+        One of :data:`PRESETS`; ``paper`` when neither it nor ``path`` is given.
+    overrides : dict, optional
+        Dotted keys to set last, e.g. ``{"vehicle.speed": "100 km/h"}``.
+
+    Raises
+    ------
+    ConfigError
+        Naming each offending key, the value given and what is allowed.
+    """
+    data: dict = preset_data(preset or ("paper" if path is None else "paper"))
+    if path is not None:
+        path = Path(path)
+        try:
+            text = path.read_text()
+        except OSError as exc:
+            raise ConfigError([("config file", str(path), f"cannot be read ({exc.strerror})")])
+        try:
+            file_data = tomllib.loads(text)
+        except tomllib.TOMLDecodeError as exc:
+            raise ConfigError([("config file", str(path), f"is not valid TOML: {exc}")]) from None
+        data = _deep_merge(data, file_data)
+    for key, value in (overrides or {}).items():
+        _set_dotted(data, key, value)
+    return validate(data)
+
+
+# ---- writing ------------------------------------------------------------
+def _toml_value(value: Any) -> str:
+    import tomli_w
+
+    return tomli_w.dumps({"v": value}).strip()[len("v = ") :]
+
+
+def dump_toml(cfg: SimulationConfig) -> str:
+    """Commented TOML of every field of ``cfg`` (SI values, unit in the comment)."""
+    lines = [
+        "# slabtrack configuration (all values in SI units; strings with units such as",
+        '# "80 km/h" are accepted too)',
+    ]
+    for section_name, section_field in SimulationConfig.model_fields.items():
+        section = getattr(cfg, section_name)
+        doc = (type(section).__doc__ or "").strip().splitlines()[0]
+        lines += ["", f"[{section_name}]", f"# {doc}"]
+        for name, field in type(section).model_fields.items():
+            lines.append(f"{name} = {_toml_value(getattr(section, name))}  # {field.description}")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,39 @@
+"""Nonlinear Hertz wheel-rail contact (MODEL.md 4).
+
+``F = C delta^1.5`` for a compression ``delta = Zw - w_rail - r > 0`` and
+``F = 0`` otherwise (loss of contact).  ``C`` of one wheel follows from the wheel
+radius: ``G = 4.57e-8 R^-0.149`` m/N^(2/3) for a new conical tread,
+``3.86e-8 R^-0.115`` for a worn one, ``C_H = G^-1.5``.  A wheelset on two rails
+is two such springs in parallel.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_G_LAW = {"new": (4.57e-8, -0.149), "worn": (3.86e-8, -0.115)}
+
+
+def hertz_coefficient(wheel_radius: float, profile: str = "new") -> float:
+    """Hertz constant C_H [N/m^1.5] of one wheel of radius ``wheel_radius`` [m]."""
+    if profile not in _G_LAW:
+        raise ValueError(f"wheel profile must be one of {sorted(_G_LAW)}, got {profile!r}")
+    factor, exponent = _G_LAW[profile]
+    return (factor * wheel_radius**exponent) ** -1.5
+
+
+def hertz_force(compression: np.ndarray, coefficient: float) -> np.ndarray:
+    """Contact force ``C max(delta, 0)^1.5`` [N] for compression ``delta`` [m]."""
+    delta = np.maximum(np.asarray(compression, dtype=float), 0.0)
+    return coefficient * delta * np.sqrt(delta)
+
+
+def hertz_tangent(compression: np.ndarray, coefficient: float) -> np.ndarray:
+    """dF/d(delta) = 1.5 C max(delta, 0)^0.5 [N/m]; zero out of contact."""
+    delta = np.maximum(np.asarray(compression, dtype=float), 0.0)
+    return 1.5 * coefficient * np.sqrt(delta)
+
+
+def hertz_compression(force: np.ndarray, coefficient: float) -> np.ndarray:
+    """Inverse law: compression (F / C)^(2/3) [m] carrying a force F >= 0 [N]."""
+    return (np.maximum(np.asarray(force, dtype=float), 0.0) / coefficient) ** (2.0 / 3.0)

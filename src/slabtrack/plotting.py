@@ -1,0 +1,81 @@
+"""Figures (matplotlib, imported lazily; every function takes ``ax=None`` or ``axes=None``)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+
+def _pyplot():  # noqa: ANN202
+    import matplotlib
+
+    if matplotlib.get_backend().lower() not in ("agg", "module://matplotlib_inline.backend_inline"):
+        try:
+            matplotlib.use("Agg")
+        except Exception:  # noqa: BLE001 - an interactive session keeps its backend
+            pass
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def plot_result(result: Any, path: str | Path | None = None, axes: Any = None, sensor: int = 0):  # noqa: ANN201
+    """What an engineer looks at first: rail and slab deflection and moment at a sensor
+    against the leading wheel position, and the wheel-rail contact forces.
+
+    Parameters
+    ----------
+    result : Result
+        A simulation result.
+    path : str or Path, optional
+        Save the figure there (PNG, PDF, ... by suffix).
+    axes : array of 5 matplotlib Axes, optional
+        Draw into these instead of a new figure.
+    sensor : int
+        Which sensor to show.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    plt = _pyplot()
+    ds = result.dataset
+    if axes is None:
+        fig, axes = plt.subplots(5, 1, figsize=(8, 11), sharex=True, constrained_layout=True)
+    else:
+        fig = axes[0].figure
+    if "wheel_position" in ds:
+        xaxis, xlabel = ds.wheel_position.isel(wheel=0).values, "leading wheelset position [m]"
+    elif "load_position" in ds:
+        xaxis, xlabel = ds.load_position.isel(load=0).values, "leading load position [m]"
+    else:
+        xaxis, xlabel = ds.time.values, "time [s]"
+    x_sensor = float(ds.sensor[sensor])
+    panels = (
+        ("rail_deflection", 1e3, "rail deflection [mm]"),
+        ("slab_deflection", 1e3, "slab deflection [mm]"),
+        ("rail_moment", 1e-3, "rail moment [kN m]"),
+        ("slab_moment", 1e-3, "slab moment [kN m]"),
+    )
+    for ax, (name, scale, label) in zip(axes[:4], panels, strict=False):
+        ax.plot(xaxis, ds[name].isel(sensor=sensor).values * scale, lw=1.2)
+        ax.set_ylabel(label)
+        ax.axvline(x_sensor, color="0.6", lw=0.8, ls=":")
+        ax.grid(alpha=0.3)
+    axes[0].invert_yaxis()
+    axes[1].invert_yaxis()
+    axes[0].set_title(f"response at x = {x_sensor:g} m (deflection positive down, plotted down)")
+    ax = axes[4]
+    if "contact_force" in ds:
+        for w in ds.wheel.values:
+            ax.plot(xaxis, ds.contact_force.sel(wheel=w).values * 1e-3, lw=1.0, label=f"wheelset {w}")
+        ax.set_ylabel("contact force [kN]")
+        ax.legend(ncol=4, fontsize="small")
+    else:
+        ax.plot(xaxis, ds.foundation_force.values * 1e-3, lw=1.0)
+        ax.set_ylabel("foundation force [kN]")
+    ax.grid(alpha=0.3)
+    ax.set_xlabel(xlabel)
+    if path is not None:
+        fig.savefig(path, dpi=110)
+    return fig

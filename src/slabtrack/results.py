@@ -1,0 +1,240 @@
+"""Labelled results: an ``xarray.Dataset`` with units, the configuration and solver status."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from . import __version__
+from .solver.driver import RawRun
+from .vehicle import VEHICLE_DOFS
+
+_BOUND = ["max", "min"]
+
+
+def _var(dims: tuple[str, ...], data: np.ndarray, units: str, name: str) -> xr.Variable:
+    return xr.Variable(dims, np.asarray(data), attrs={"units": units, "long_name": name})
+
+
+def build_dataset(raw: RawRun) -> xr.Dataset:
+    """Label the arrays of a run (MODEL.md 8): time histories, envelopes, extremes."""
+    cfg, track = raw.config, raw.track
+    sensors = np.asarray(cfg.sensors)
+    ns = len(sensors)
+    ei1, ei2 = track.rail_bending_stiffness, track.slab_bending_stiffness
+    p = raw.probes
+    quantities = {"deflection": (0, "m"), "velocity": (1, "m/s"), "acceleration": (2, "m/s^2")}
+    data: dict[str, xr.Variable] = {}
+    for beam, offset in (("rail", 0), ("slab", ns)):
+        for name, (col, units) in quantities.items():
+            data[f"{beam}_{name}"] = _var(
+                ("time", "sensor"), p[:, col, offset : offset + ns], units,
+                f"{beam} vertical {name} (positive down)",
+            )  # fmt: skip
+    data["rail_moment"] = _var(
+        ("time", "sensor"), -ei1 * p[:, 0, 2 * ns : 3 * ns], "N m", "rail bending moment (sagging +)"
+    )
+    data["slab_moment"] = _var(
+        ("time", "sensor"), -ei2 * p[:, 0, 3 * ns :], "N m", "slab bending moment (sagging +)"
+    )
+    data["foundation_force"] = _var(
+        ("time",), raw.foundation, "N", "total force of the bearings on the foundation (down +)"
+    )
+    ext = raw.probe_extremes
+    data["rail_deflection_range"] = _var(("bound", "sensor"), ext[:, :ns], "m", "every-step extremes")
+    data["slab_deflection_range"] = _var(
+        ("bound", "sensor"), ext[:, ns : 2 * ns], "m", "every-step extremes"
+    )
+    data["rail_moment_range"] = _var(
+        ("bound", "sensor"), -ei1 * ext[::-1, 2 * ns : 3 * ns], "N m", "every-step extremes"
+    )
+    data["slab_moment_range"] = _var(
+        ("bound", "sensor"), -ei2 * ext[::-1, 3 * ns :], "N m", "every-step extremes"
+    )
+    data["foundation_force_range"] = _var(
+        ("bound",), raw.foundation_extremes, "N", "every-step extremes"
+    )
+    env = raw.envelope
+    envelopes = (
+        ("rail_deflection", env[0], env[1], "m"),
+        ("slab_deflection", env[2], env[3], "m"),
+        ("rail_moment", -ei1 * env[5], -ei1 * env[4], "N m"),
+        ("slab_moment", -ei2 * env[7], -ei2 * env[6], "N m"),
+    )
+    for name, high, low, units in envelopes:
+        data[f"{name}_max"] = _var(("x",), high, units, f"maximum over time of {name}")
+        data[f"{name}_min"] = _var(("x",), low, units, f"minimum over time of {name}")
+    speed = cfg.vehicle.speed
+    coords: dict[str, Any] = {
+        "time": _var(("time",), raw.time, "s", "time"),
+        "sensor": _var(("sensor",), sensors, "m", "sensor position along the track"),
+        "x": _var(("x",), track.node_x, "m", "position along the track"),
+        "bound": ("bound", _BOUND),
+    }
+    if raw.vehicle is not None:
+        nw = len(raw.wheel_x0)
+        coords["wheel"] = ("wheel", np.arange(1, nw + 1))
+        coords["vehicle"] = ("vehicle", np.arange(1, raw.vehicle.count + 1))
+        coords["vehicle_dof"] = ("vehicle_dof", list(VEHICLE_DOFS))
+        data["contact_force"] = _var(
+            ("time", "wheel"), raw.contact_force, "N", "wheel-rail contact force per wheelset"
+        )
+        data["contact_force_range"] = _var(
+            ("bound", "wheel"), raw.force_extremes, "N", "every-step extremes"
+        )
+        data["wheel_position"] = _var(
+            ("time", "wheel"),
+            raw.wheel_x0[None, :] + speed * raw.time[:, None],
+            "m",
+            "wheelset position along the track",
+        )
+        shape = (len(raw.time), raw.vehicle.count, 10)
+        units = "m or rad (pitch)"
+        data["vehicle_displacement"] = _var(
+            ("time", "vehicle", "vehicle_dof"), raw.vehicle_state.reshape(shape), units,
+            "vehicle DOFs (positive down, pitch positive front down)",
+        )  # fmt: skip
+        data["vehicle_acceleration"] = _var(
+            ("time", "vehicle", "vehicle_dof"), raw.vehicle_acceleration.reshape(shape),
+            "m/s^2 or rad/s^2", "vehicle DOF accelerations",
+        )  # fmt: skip
+    elif len(raw.load_x0):
+        coords["load"] = ("load", np.arange(1, len(raw.load_x0) + 1))
+        data["load_position"] = _var(
+            ("time", "load"),
+            raw.load_x0[None, :] + speed * raw.time[:, None],
+            "m",
+            "moving load position along the track",
+        )
+    attrs = {
+        "title": "slabtrack coupled vehicle - floating slab track simulation",
+        "slabtrack_version": __version__,
+        "config_toml": cfg.to_toml(),
+        "config_digest": cfg.digest(),
+        "status": raw.status,
+        "message": raw.message,
+        "complete": int(raw.status == "complete"),
+        "time_step": cfg.solver.time_step,
+        "newmark_beta": cfg.solver.beta,
+        "newmark_gamma": cfg.solver.gamma,
+        "n_steps": raw.n_steps,
+        "steps_done": raw.steps_done,
+        "sample_interval": float(raw.time[1] - raw.time[0]) if len(raw.time) > 1 else 0.0,
+        "track_dofs": raw.track.n_dofs,
+        "vehicle_dofs": 0 if raw.vehicle is None else raw.vehicle.n_dofs,
+        "band_width": raw.bandwidth,
+        "newton_iterations": raw.newton_iterations,
+        "static_newton_iterations": raw.static_iterations,
+        "wall_time": raw.wall_time,
+        "solver_time": raw.solver_time,
+        "backend": cfg.solver.backend,
+        "sign_convention": "displacements positive downward; moments M = -EI w'' (sagging +)",
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def atomic_write(path: str | Path, write: Any, *, force: bool = True) -> Path:
+    """Write a file through a temporary file in the same folder, then rename.
+
+    Parameters
+    ----------
+    path : str or Path
+        Destination.
+    write : callable
+        ``write(tmp_path)`` creates the file at ``tmp_path``.
+    force : bool
+        Overwrite an existing file; when False an existing file is an error.
+    """
+    path = Path(path)
+    if path.exists() and not force:
+        raise FileExistsError(f"{path} exists; use --force to overwrite it")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}", dir=path.parent)
+    os.close(fd)
+    try:
+        write(Path(tmp))
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return path
+
+
+@dataclass
+class Result:
+    """The outcome of :func:`slabtrack.simulate`.
+
+    Attributes
+    ----------
+    dataset : xarray.Dataset
+        Every recorded variable with units; ``attrs`` hold the configuration
+        (``config_toml``) and the solver settings and status.
+    config : SimulationConfig
+        The configuration that produced it.
+    """
+
+    dataset: xr.Dataset
+    config: Any
+
+    @property
+    def status(self) -> str:
+        """``complete``, ``failed`` or ``interrupted``."""
+        return str(self.dataset.attrs["status"])
+
+    @property
+    def success(self) -> bool:
+        """True when every step was computed."""
+        return self.status == "complete"
+
+    @property
+    def message(self) -> str:
+        """Why the run stopped early, empty when complete."""
+        return str(self.dataset.attrs["message"])
+
+    def metrics(self, sensor: int = 0) -> dict[str, float]:
+        """Design figures at one sensor (default the first, mid-track by default).
+
+        Maxima are over every time step, not only the stored samples.
+        """
+        ds = self.dataset
+        out = {
+            "max_rail_deflection": float(ds.rail_deflection_range.sel(bound="max")[sensor]),
+            "max_slab_deflection": float(ds.slab_deflection_range.sel(bound="max")[sensor]),
+            "max_rail_moment": float(ds.rail_moment_range.sel(bound="max")[sensor]),
+            "min_rail_moment": float(ds.rail_moment_range.sel(bound="min")[sensor]),
+            "max_slab_moment": float(ds.slab_moment_range.sel(bound="max")[sensor]),
+            "min_slab_moment": float(ds.slab_moment_range.sel(bound="min")[sensor]),
+            "max_foundation_force": float(ds.foundation_force_range.sel(bound="max")),
+        }
+        if "contact_force_range" in ds:
+            out["max_contact_force"] = float(ds.contact_force_range.sel(bound="max").max())
+            out["min_contact_force"] = float(ds.contact_force_range.sel(bound="min").min())
+        return out
+
+    def summary(self) -> list[dict[str, Any]]:
+        """One row per sensor: the extremes an engineer looks at first (SI units)."""
+        rows = []
+        for i, x in enumerate(self.dataset.sensor.values):
+            rows.append({"sensor_x": float(x), **self.metrics(i)})
+        return rows
+
+    def to_netcdf(self, path: str | Path, *, force: bool = True) -> Path:
+        """Save the dataset to NetCDF, atomically."""
+        return atomic_write(path, lambda tmp: self.dataset.to_netcdf(tmp), force=force)
+
+    def plot(self, path: str | Path | None = None, **kwargs: Any) -> Any:
+        """Mid-track rail and slab deflection and moment, and the contact forces."""
+        from .plotting import plot_result
+
+        return plot_result(self, path, **kwargs)
+
+
+def result_from_raw(raw: RawRun) -> Result:
+    """Wrap a raw run into a :class:`Result`."""
+    return Result(dataset=build_dataset(raw), config=raw.config)

@@ -1,0 +1,36 @@
+"""The one entry point: ``simulate(config) -> Result``."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+from .config import SimulationConfig, load_config
+from .results import Result, result_from_raw
+from .solver.driver import run
+
+
+def simulate(
+    config: SimulationConfig | str | Path | None = None,
+    *,
+    progress: Callable[[int, int], None] | None = None,
+) -> Result:
+    """Run one coupled vehicle - floating slab track simulation.
+
+    Parameters
+    ----------
+    config : SimulationConfig, path or None
+        The configuration, a TOML file to load, or None for the paper's base case.
+    progress : callable, optional
+        ``progress(steps_done, n_steps)``, called between chunks of steps.
+
+    Returns
+    -------
+    Result
+        Labelled time histories, envelopes and extremes; ``result.success`` is
+        False when the run failed or was interrupted, and the steps computed up
+        to then are kept.
+    """
+    if not isinstance(config, SimulationConfig):
+        config = load_config(config)
+    return result_from_raw(run(config, progress=progress))

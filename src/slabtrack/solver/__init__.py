@@ -1,0 +1,5 @@
+"""Newmark constants, static equilibrium and the coupled time loop."""
+
+from .driver import newmark_constants, run
+
+__all__ = ["newmark_constants", "run"]

@@ -1,0 +1,370 @@
+"""The coupled Newmark step loop (MODEL.md 6), compiled by numba.
+
+One step from t_n to t_{n+1}:
+
+1. Track free response: ``Keff u = R`` with ``R = M u~ + C v~ + loads``.  With
+   the factor ``Keff = L L^T`` only the forward half is done: ``z = L^-1 R``.
+2. For each wheel k at x_k(t_{n+1}): ``y_k = L^-1 N_k^T`` (forward substitution
+   from the wheel's first DOF).  Then rail deflection under wheel j is
+   ``w_j = y_j . z + sum_k (y_j . y_k) F_k``: the compliance ``G = Y^T Y`` is
+   exact, with no dense inverse.
+3. Vehicle free response with the (tiny, constant) inverse of its effective
+   matrix; wheel compliance ``H``.
+4. Hertz: ``delta = delta0 - (G + H) f(delta)``, solved by Newton on delta.
+5. Track: ``u = L^-T (z + sum_k y_k F_k)``; vehicle likewise; Newmark update.
+
+All state vectors of the track have one extra trailing slot that stays zero:
+constrained DOFs point there, so the loops need no branches.
+
+The same function runs interpreted (``run_steps.py_func``) as the plain-Python
+twin that the tests compare against the compiled one.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .banded import back_substitution, forward_substitution, symmetric_band_matvec2
+
+OK, NEWTON_FAILED, NOT_FINITE = 0, 1, 2
+
+
+@njit(cache=True)
+def hermite_at(xi: float, length: float, out: np.ndarray) -> None:
+    """Hermite shape functions at xi in [0, 1] into ``out`` (4,)."""
+    xi2 = xi * xi
+    xi3 = xi2 * xi
+    out[0] = 1.0 - 3.0 * xi2 + 2.0 * xi3
+    out[1] = length * (xi - 2.0 * xi2 + xi3)
+    out[2] = 3.0 * xi2 - 2.0 * xi3
+    out[3] = length * (xi3 - xi2)
+
+
+@njit(cache=True)
+def solve_dense(a: np.ndarray, b: np.ndarray, m: int) -> None:
+    """Solve the leading m x m system ``a x = b`` in place (partial pivoting); b <- x."""
+    for col in range(m):
+        piv = col
+        big = abs(a[col, col])
+        for r in range(col + 1, m):
+            if abs(a[r, col]) > big:
+                big = abs(a[r, col])
+                piv = r
+        if piv != col:
+            for c in range(m):
+                a[col, c], a[piv, c] = a[piv, c], a[col, c]
+            b[col], b[piv] = b[piv], b[col]
+        inv = 1.0 / a[col, col]
+        for r in range(col + 1, m):
+            f = a[r, col] * inv
+            if f != 0.0:
+                for c in range(col + 1, m):
+                    a[r, c] -= f * a[col, c]
+                b[r] -= f * b[col]
+    for r in range(m - 1, -1, -1):
+        s = b[r]
+        for c in range(r + 1, m):
+            s -= a[r, c] * b[c]
+        b[r] = s / a[r, r]
+
+
+@njit(cache=True)
+def _contact_residual(delta, delta0, comp, coef, force, res, nw):  # noqa: ANN001, ANN202
+    """res = delta - delta0 + comp f(delta); returns max |res|."""
+    for k in range(nw):
+        d = delta[k]
+        force[k] = coef * d * math.sqrt(d) if d > 0.0 else 0.0
+    worst = 0.0
+    for j in range(nw):
+        s = delta[j] - delta0[j]
+        for k in range(nw):
+            s += comp[j, k] * force[k]
+        res[j] = s
+        worst = max(worst, abs(s))
+    return worst
+
+
+@njit(cache=True)
+def solve_contact(delta, delta0, comp, coef, tol, max_iter, work_j, work_r, force, trial):  # noqa: ANN001, ANN201
+    """Newton on ``delta - delta0 + comp f(delta) = 0``, f = coef max(delta,0)^1.5.
+
+    ``delta`` holds the initial guess and receives the solution; ``force`` the
+    contact forces.  Backtracks when a full step does not reduce the residual.
+    Returns the number of iterations, or -1 if not converged.
+    """
+    nw = delta.shape[0]
+    norm = _contact_residual(delta, delta0, comp, coef, force, work_r, nw)
+    for it in range(max_iter):
+        for j in range(nw):
+            for k in range(nw):
+                d = delta[k]
+                tangent = 1.5 * coef * math.sqrt(d) if d > 0.0 else 0.0
+                work_j[j, k] = comp[j, k] * tangent + (1.0 if j == k else 0.0)
+        for j in range(nw):
+            work_r[j] = -work_r[j]
+        solve_dense(work_j, work_r, nw)  # work_r <- Newton step
+        step = 0.0
+        for j in range(nw):
+            step = max(step, abs(work_r[j]))
+        scale = 1.0
+        for _ in range(40):
+            for j in range(nw):
+                trial[j] = delta[j] + scale * work_r[j]
+            new_norm = _contact_residual(trial, delta0, comp, coef, force, work_j[0], nw)
+            if new_norm <= norm or scale < 1e-9:
+                break
+            scale *= 0.5
+        for j in range(nw):
+            delta[j] = trial[j]
+        norm = _contact_residual(delta, delta0, comp, coef, force, work_r, nw)
+        if scale * step <= tol:
+            return it + 1
+    return -1
+
+
+@njit(cache=True)
+def _node_curvatures(u, el_dofs, length, out):  # noqa: ANN001, ANN202
+    """w'' at the nodes: mean of the adjacent elements' end values (one at the ends)."""
+    n_el = el_dofs.shape[0]
+    l2 = length * length
+    for node in range(n_el + 1):
+        out[node] = 0.0
+    for e in range(n_el):
+        w1 = u[el_dofs[e, 0]]
+        t1 = u[el_dofs[e, 1]]
+        w2 = u[el_dofs[e, 2]]
+        t2 = u[el_dofs[e, 3]]
+        left = (-6.0 * w1 + 6.0 * w2) / l2 + (-4.0 * t1 - 2.0 * t2) / length
+        right = (6.0 * w1 - 6.0 * w2) / l2 + (2.0 * t1 + 4.0 * t2) / length
+        wl = 1.0 if e == 0 else 0.5
+        wr = 1.0 if e == n_el - 1 else 0.5
+        out[e] += wl * left
+        out[e + 1] += wr * right
+
+
+@njit(cache=True)
+def _update_envelope(values, env, row):  # noqa: ANN001, ANN202
+    for i in range(values.shape[0]):
+        if values[i] > env[row, i]:
+            env[row, i] = values[i]
+        if values[i] < env[row + 1, i]:
+            env[row + 1, i] = values[i]
+
+
+@njit(cache=True)
+def record_state(  # noqa: PLR0913
+    u, v, a, z, zdd, probe_idx, probe_w, found_k, found_c, force, n,
+    sample, out_probe, out_found, out_force, out_z, out_zdd,
+    rail_el, slab_el, length, curv, env, ext_probe, ext_force, ext_found, sampled,
+):  # noqa: ANN001, ANN201
+    """Envelopes and extremes every step; a stored sample when ``sampled``."""
+    n_probe = probe_idx.shape[0]
+    for p in range(n_probe):
+        su = 0.0
+        sv = 0.0
+        sa = 0.0
+        for q in range(probe_idx.shape[1]):
+            d = probe_idx[p, q]
+            wgt = probe_w[p, q]
+            su += wgt * u[d]
+            sv += wgt * v[d]
+            sa += wgt * a[d]
+        if su > ext_probe[0, p]:
+            ext_probe[0, p] = su
+        if su < ext_probe[1, p]:
+            ext_probe[1, p] = su
+        if sampled:
+            out_probe[sample, 0, p] = su
+            out_probe[sample, 1, p] = sv
+            out_probe[sample, 2, p] = sa
+    fsum = 0.0
+    for i in range(n):
+        fsum += found_k[i] * u[i] + found_c[i] * v[i]
+    ext_found[0] = max(ext_found[0], fsum)
+    ext_found[1] = min(ext_found[1], fsum)
+    for k in range(force.shape[0]):
+        ext_force[0, k] = max(ext_force[0, k], force[k])
+        ext_force[1, k] = min(ext_force[1, k], force[k])
+    n_nodes = rail_el.shape[0] + 1
+    for node in range(n_nodes - 1):
+        curv[node] = u[rail_el[node, 0]]
+    curv[n_nodes - 1] = u[rail_el[n_nodes - 2, 2]]
+    _update_envelope(curv, env, 0)
+    for node in range(n_nodes - 1):
+        curv[node] = u[slab_el[node, 0]]
+    curv[n_nodes - 1] = u[slab_el[n_nodes - 2, 2]]
+    _update_envelope(curv, env, 2)
+    _node_curvatures(u, rail_el, length, curv)
+    _update_envelope(curv, env, 4)
+    _node_curvatures(u, slab_el, length, curv)
+    _update_envelope(curv, env, 6)
+    if sampled:
+        out_found[sample] = fsum
+        for k in range(force.shape[0]):
+            out_force[sample, k] = force[k]
+        for i in range(z.shape[0]):
+            out_z[sample, i] = z[i]
+            out_zdd[sample, i] = zdd[i]
+
+
+@njit(cache=True)
+def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
+    first_step, n_steps, dt, nm,
+    factor, m_rows, c_rows, u, v, a,
+    rail_el, slab_el, length, speed,
+    wheel_x0, irregularity, coef, tol, max_iter, delta,
+    veh_kinv, veh_m, veh_c, veh_w, wheel_local, z, zd, zdd,
+    load_x0, load_p, load_omega,
+    probe_idx, probe_w, found_k, found_c, sample_every,
+    out_probe, out_found, out_force, out_z, out_zdd, env, ext_probe, ext_force, ext_found,
+    counters,
+):  # noqa: ANN001, ANN201
+    """Advance the coupled system ``n_steps`` steps from global step ``first_step``.
+
+    Newmark constants ``nm = (a1, a2, a3, a4, a5, a6)``.  Arrays are updated in
+    place; returns ``(status, steps_done, wheel)`` with status OK,
+    NEWTON_FAILED or NOT_FINITE (``wheel`` names the offending contact).
+    """
+    a1, a2, a3, a4, a5, a6 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
+    n = factor.shape[0]
+    n_el = rail_el.shape[0]
+    nw = wheel_x0.shape[0]
+    n_veh = z.shape[0] // 10
+    track_length = n_el * length
+    ut = np.empty(n + 1)
+    vt = np.empty(n + 1)
+    rhs = np.zeros(n + 1)
+    unew = np.zeros(n + 1)
+    ys = np.zeros((nw, n + 1))
+    starts = np.zeros(nw, dtype=np.int64)
+    comp = np.zeros((nw, nw))
+    delta0 = np.zeros(nw)
+    force = np.zeros(nw)
+    work_j = np.zeros((max(nw, 1), max(nw, 1)))
+    work_r = np.zeros(max(nw, 1))
+    trial = np.zeros(max(nw, 1))
+    shape = np.zeros(4)
+    vrhs = np.zeros(10)
+    vtilde = np.zeros(10)
+    vfree = np.zeros(z.shape[0])
+    curv = np.zeros(n_el + 1)
+    for k in range(nw):
+        d = delta[k]
+        force[k] = coef * d * math.sqrt(d) if d > 0.0 else 0.0
+    if first_step == 0:
+        record_state(u, v, a, z, zdd, probe_idx, probe_w, found_k, found_c, force, n,
+                     0, out_probe, out_found, out_force, out_z, out_zdd,
+                     rail_el, slab_el, length, curv, env, ext_probe, ext_force, ext_found,
+                     True)
+    for step in range(first_step, first_step + n_steps):
+        t = (step + 1) * dt
+        local = step - first_step
+        # 1. track free response, forward half
+        for i in range(n):
+            ut[i] = a1 * u[i] + a3 * v[i] + a4 * a[i]
+            vt[i] = a2 * u[i] + a5 * v[i] + a6 * a[i]
+        symmetric_band_matvec2(m_rows, ut, c_rows, vt, rhs)
+        amp = math.cos(load_omega * t)
+        for p in range(load_x0.shape[0]):
+            x = load_x0[p] + speed * t
+            if x < 0.0 or x > track_length:
+                continue
+            e = min(int(x / length), n_el - 1)
+            hermite_at((x - e * length) / length, length, shape)
+            for q in range(4):
+                rhs[rail_el[e, q]] += load_p[p] * amp * shape[q]
+        rhs[n] = 0.0
+        forward_substitution(factor, rhs, rhs, 0)
+        # 2. wheel compliances
+        for k in range(nw):
+            x = wheel_x0[k] + speed * t
+            e = min(max(int(x / length), 0), n_el - 1)
+            hermite_at((x - e * length) / length, length, shape)
+            s = n
+            for q in range(4):
+                s = min(s, rail_el[e, q])
+            starts[k] = s
+            yk = ys[k]
+            for i in range(s, n + 1):
+                yk[i] = 0.0
+            for q in range(4):
+                yk[rail_el[e, q]] += shape[q]
+            yk[n] = 0.0
+            forward_substitution(factor, yk, yk, s)
+        for j in range(nw):
+            sj = starts[j]
+            acc = 0.0
+            for i in range(sj, n):
+                acc += ys[j, i] * rhs[i]
+            delta0[j] = -acc - irregularity[local, j]
+            for k in range(j, nw):
+                s0 = max(sj, starts[k])
+                acc = 0.0
+                for i in range(s0, n):
+                    acc += ys[j, i] * ys[k, i]
+                comp[j, k] = acc
+                comp[k, j] = acc
+        # 3. vehicle free response
+        for b in range(n_veh):
+            o = 10 * b
+            for i in range(10):
+                vtilde[i] = a2 * z[o + i] + a5 * zd[o + i] + a6 * zdd[o + i]
+            for i in range(10):
+                s = veh_w[i] + veh_m[i] * (a1 * z[o + i] + a3 * zd[o + i] + a4 * zdd[o + i])
+                for c in range(10):
+                    s += veh_c[i, c] * vtilde[c]
+                vrhs[i] = s
+            for i in range(10):
+                s = 0.0
+                for c in range(10):
+                    s += veh_kinv[i, c] * vrhs[c]
+                vfree[o + i] = s
+            for j in range(4):
+                delta0[4 * b + j] += vfree[o + wheel_local[j]]
+                for k in range(4):
+                    comp[4 * b + j, 4 * b + k] += veh_kinv[wheel_local[j], wheel_local[k]]
+        # 4. Hertz contact, exactly at t_{n+1}
+        if nw > 0:
+            iters = solve_contact(delta, delta0, comp, coef, tol, max_iter,
+                                  work_j, work_r, force, trial)
+            if iters < 0:
+                return NEWTON_FAILED, local, 0
+            counters[0] += iters
+        # 5. back substitution and Newmark update
+        for k in range(nw):
+            fk = force[k]
+            if fk != 0.0:
+                for i in range(starts[k], n):
+                    rhs[i] += fk * ys[k, i]
+        back_substitution(factor, rhs, unew)
+        total = 0.0
+        for i in range(n):
+            du = unew[i] - u[i]
+            anew = a1 * du - a3 * v[i] - a4 * a[i]
+            v[i] = a2 * du - a5 * v[i] - a6 * a[i]
+            a[i] = anew
+            u[i] = unew[i]
+            total += abs(unew[i])
+        for b in range(n_veh):
+            o = 10 * b
+            for i in range(10):
+                s = vfree[o + i]
+                for j in range(4):
+                    s -= veh_kinv[i, wheel_local[j]] * force[4 * b + j]
+                du = s - z[o + i]
+                anew = a1 * du - a3 * zd[o + i] - a4 * zdd[o + i]
+                zd[o + i] = a2 * du - a5 * zd[o + i] - a6 * zdd[o + i]
+                zdd[o + i] = anew
+                z[o + i] = s
+                total += abs(s)
+        if not math.isfinite(total):
+            return NOT_FINITE, local, 0
+        done = step + 1
+        record_state(u, v, a, z, zdd, probe_idx, probe_w, found_k, found_c, force, n,
+                     done // sample_every, out_probe, out_found, out_force, out_z, out_zdd,
+                     rail_el, slab_el, length, curv, env, ext_probe, ext_force, ext_found,
+                     done % sample_every == 0)
+    return OK, n_steps, 0

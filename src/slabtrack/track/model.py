@@ -1,0 +1,239 @@
+"""Mesh, DOF numbering and assembly of the double-beam track (MODEL.md 2).
+
+DOFs are numbered node by node -- rail w, rail theta, slab w, slab theta, and
+at a slab joint a second slab w, theta for the segment to its right -- so the
+matrices are banded.  Constrained end DOFs (pinned, clamped) are removed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..config import SimulationConfig
+from .elements import beam_mass, beam_stiffness, hermite_curvature, hermite_shape, layer_matrix
+
+
+@dataclass(frozen=True)
+class TrackModel:
+    """Constant matrices and DOF maps of the finite double-beam track.
+
+    Attributes
+    ----------
+    mass, damping, stiffness : scipy.sparse.csr_matrix
+        M, C, K over the free DOFs [kg, N s/m, N/m and their rotational kin].
+    node_x : ndarray
+        Node positions [m].
+    rail_dofs : ndarray, shape (n_nodes, 2)
+        Free-DOF index of rail (w, theta) per node; -1 where constrained.
+    slab_dofs : ndarray, shape (n_elements, 4)
+        Free-DOF indices of the slab (w_i, theta_i, w_j, theta_j) of each element.
+    foundation_stiffness, foundation_damping : ndarray
+        Vectors g, h with total bearing force = g . u + h . v [N].
+    rail_bending_stiffness, slab_bending_stiffness : float
+        EI1, EI2 [N m^2], for moments.
+    """
+
+    mass: sp.csr_matrix
+    damping: sp.csr_matrix
+    stiffness: sp.csr_matrix
+    node_x: np.ndarray
+    element_length: float
+    rail_dofs: np.ndarray
+    slab_dofs: np.ndarray
+    foundation_stiffness: np.ndarray
+    foundation_damping: np.ndarray
+    rail_bending_stiffness: float
+    slab_bending_stiffness: float
+
+    @property
+    def n_dofs(self) -> int:
+        """Number of free DOFs."""
+        return self.stiffness.shape[0]
+
+    @property
+    def n_elements(self) -> int:
+        """Number of beam elements."""
+        return len(self.node_x) - 1
+
+    @property
+    def rail_element_dofs(self) -> np.ndarray:
+        """Rail DOFs (w_i, theta_i, w_j, theta_j) of each element, shape (n_elements, 4)."""
+        return np.hstack([self.rail_dofs[:-1], self.rail_dofs[1:]])
+
+    def locate(self, x: float) -> tuple[int, float]:
+        """Element index and local coordinate xi in [0, 1] of position ``x`` [m]."""
+        e = min(max(int(np.floor(x / self.element_length)), 0), self.n_elements - 1)
+        return e, (x - self.node_x[e]) / self.element_length
+
+    def point_vector(self, x: float, beam: str = "rail", derivative: int = 0) -> np.ndarray:
+        """Row vector N(x) with ``N . u`` = deflection (or curvature) of a beam at ``x``.
+
+        At a node between two elements the curvature is the mean of both sides.
+        """
+        vector = np.zeros(self.n_dofs)
+        for e, xi, weight in self._stencil(x, derivative):
+            dofs = self.rail_element_dofs[e] if beam == "rail" else self.slab_dofs[e]
+            shape = hermite_shape if derivative == 0 else hermite_curvature
+            values = shape(xi, self.element_length)
+            for dof, value in zip(dofs, values, strict=True):
+                if dof >= 0:
+                    vector[dof] += weight * value
+        return vector
+
+    def _stencil(self, x: float, derivative: int) -> list[tuple[int, float, float]]:
+        e, xi = self.locate(x)
+        node = round(x / self.element_length)
+        on_node = abs(x - node * self.element_length) <= 1e-9 * self.element_length
+        if derivative and on_node and 0 < node < self.n_elements:
+            return [(node - 1, 1.0, 0.5), (node, 0.0, 0.5)]
+        return [(e, xi, 1.0)]
+
+
+def _number_dofs(cfg: SimulationConfig) -> tuple[np.ndarray, np.ndarray, int]:
+    """Full DOF numbering: rail (n_nodes, 2), slab per element (n_el, 4), total count."""
+    n_el = cfg.track.n_elements
+    seg = cfg.slab.segment_length
+    per_segment = round(seg / cfg.track.element_length) if seg > 0 else 0
+    rail = np.zeros((n_el + 1, 2), dtype=np.int64)
+    slab_left = np.zeros((n_el + 1, 2), dtype=np.int64)  # used by the element left of node
+    slab_right = np.zeros((n_el + 1, 2), dtype=np.int64)  # used by the element right of node
+    count = 0
+    for node in range(n_el + 1):
+        rail[node] = (count, count + 1)
+        slab_left[node] = slab_right[node] = (count + 2, count + 3)
+        count += 4
+        if per_segment and 0 < node < n_el and node % per_segment == 0:
+            slab_right[node] = (count, count + 1)
+            count += 2
+    slab = np.hstack([slab_right[:-1], slab_left[1:]])
+    return rail, slab, count
+
+
+def _constrained(cfg: SimulationConfig, rail: np.ndarray, slab: np.ndarray) -> list[int]:
+    ends = cfg.track.ends
+    if ends == "free":
+        return []
+    which = [0] if ends == "pinned" else [0, 1]
+    out = []
+    for k in which:
+        out += [rail[0, k], rail[-1, k], slab[0, k], slab[-1, 2 + k]]
+    return out
+
+
+def _discrete_positions(spacing: float, length: float) -> np.ndarray:
+    """Support positions ``spacing/2 + i spacing`` on [0, L]."""
+    return np.arange(spacing / 2, length + 1e-12, spacing)
+
+
+def assemble_track(cfg: SimulationConfig) -> TrackModel:
+    """Assemble M, C, K of the double-beam track described by ``cfg``.
+
+    Rail pads couple rail and slab as ``[[S, -S], [-S, S]]``; bearings add ``S``
+    on the slab; both either as consistent continuous layers or as discrete
+    springs and dashpots placed through the shape functions.
+    """
+    l = cfg.track.element_length
+    n_el = cfg.track.n_elements
+    rail, slab, n_full = _number_dofs(cfg)
+    rail_el = np.hstack([rail[:-1], rail[1:]])
+    ei1, m1 = cfg.rail.bending_stiffness, cfg.rail.mass
+    ei2, m2 = cfg.slab.bending_stiffness, cfg.slab.mass
+    k1, c1 = cfg.pads.stiffness, cfg.pads.damping
+    k2, c2 = cfg.bearings.stiffness, cfg.bearings.damping
+
+    triplets: dict[str, tuple[list, list, list]] = {key: ([], [], []) for key in "MCK"}
+
+    def add(matrix: str, dofs: np.ndarray, block: np.ndarray) -> None:
+        rows, cols, vals = triplets[matrix]
+        rows.append(np.repeat(dofs, len(dofs)))
+        cols.append(np.tile(dofs, len(dofs)))
+        vals.append(block.ravel())
+
+    ke1, me1 = beam_stiffness(ei1, l), beam_mass(m1, l)
+    ke2, me2 = beam_stiffness(ei2, l), beam_mass(m2, l)
+    s_unit = layer_matrix(1.0, l)
+    coupling = np.block([[s_unit, -s_unit], [-s_unit, s_unit]])
+    for e in range(n_el):
+        add("K", rail_el[e], ke1)
+        add("M", rail_el[e], me1)
+        add("K", slab[e], ke2)
+        add("M", slab[e], me2)
+        both = np.concatenate([rail_el[e], slab[e]])
+        if cfg.pads.layout == "continuous":
+            add("K", both, k1 * coupling)
+            add("C", both, c1 * coupling)
+
+    def element_at(x: float) -> tuple[int, np.ndarray]:
+        e = min(int(np.floor(x / l + 1e-9)), n_el - 1)
+        return e, hermite_shape(min(max(x / l - e, 0.0), 1.0), l)
+
+    if cfg.pads.layout == "discrete":
+        p = cfg.pads.spacing
+        for x in _discrete_positions(p, cfg.track.length):
+            e, shape = element_at(x)
+            g = np.concatenate([shape, -shape])
+            both = np.concatenate([rail_el[e], slab[e]])
+            add("K", both, k1 * p * np.outer(g, g))
+            add("C", both, c1 * p * np.outer(g, g))
+    full = {key: _sparse(*t, n_full) for key, t in triplets.items()}
+    bearings = _bearing_unit_matrix(cfg, slab, n_full, element_at)
+    full["K"] = full["K"] + k2 * bearings
+    full["C"] = full["C"] + c2 * bearings
+    translation = np.zeros(n_full)
+    translation[slab[:, [0, 2]].ravel()] = 1.0
+
+    fixed = _constrained(cfg, rail, slab)
+    keep = np.setdiff1d(np.arange(n_full), fixed)
+    index = -np.ones(n_full, dtype=np.int64)
+    index[keep] = np.arange(len(keep))
+
+    def reduce(matrix: sp.csr_matrix) -> sp.csr_matrix:
+        out = matrix[keep][:, keep].tocsr()
+        out.sum_duplicates()
+        out.eliminate_zeros()
+        return out
+
+    return TrackModel(
+        mass=reduce(full["M"]),
+        damping=reduce(full["C"]),
+        stiffness=reduce(full["K"]),
+        node_x=np.arange(n_el + 1) * l,
+        element_length=l,
+        rail_dofs=index[rail],
+        slab_dofs=index[slab],
+        foundation_stiffness=k2 * (bearings @ translation)[keep],
+        foundation_damping=c2 * (bearings @ translation)[keep],
+        rail_bending_stiffness=ei1,
+        slab_bending_stiffness=ei2,
+    )
+
+
+def _bearing_unit_matrix(cfg, slab, n_full, element_at):  # noqa: ANN001, ANN202
+    """Bearing layer matrix per unit stiffness: continuous consistent, or discrete springs."""
+    l = cfg.track.element_length
+    rows, cols, unit = [], [], []
+    if cfg.bearings.layout == "continuous":
+        s_unit = layer_matrix(1.0, l)
+        for e in range(cfg.track.n_elements):
+            rows.append(np.repeat(slab[e], 4))
+            cols.append(np.tile(slab[e], 4))
+            unit.append(s_unit.ravel())
+    else:
+        p = cfg.bearings.spacing
+        for x in _discrete_positions(p, cfg.track.length):
+            e, shape = element_at(x)
+            rows.append(np.repeat(slab[e], 4))
+            cols.append(np.tile(slab[e], 4))
+            unit.append(p * np.outer(shape, shape).ravel())
+    return _sparse(rows, cols, unit, n_full)
+
+
+def _sparse(rows: list, cols: list, vals: list, n: int) -> sp.csr_matrix:
+    """Sum element contributions given as lists of index and value arrays."""
+    if not vals:
+        return sp.csr_matrix((n, n))
+    data = (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols)))
+    return sp.coo_matrix(data, shape=(n, n)).tocsr()

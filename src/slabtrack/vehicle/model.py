@@ -1,0 +1,104 @@
+"""Matrices of the 10-DOF vehicle and of a train of them (MODEL.md 3).
+
+Per vehicle the DOFs are ``Zc, phic, Zt1, phit1, Zt2, phit2, Zw1..Zw4``
+(positive down, pitch positive when the front goes down).  Bogie 1 and
+wheelset 1 lead.  Each suspension element adds ``k c c^T`` to K for its
+connection vector ``c`` (elongation = c . z).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..config import G, SimulationConfig
+
+VEHICLE_DOFS = (
+    "car_bounce",
+    "car_pitch",
+    "bogie1_bounce",
+    "bogie1_pitch",
+    "bogie2_bounce",
+    "bogie2_pitch",
+    "wheelset1_bounce",
+    "wheelset2_bounce",
+    "wheelset3_bounce",
+    "wheelset4_bounce",
+)
+_WHEELS = np.arange(6, 10)
+
+
+@dataclass(frozen=True)
+class VehicleModel:
+    """Constant matrices of a train of ``count`` vehicles.
+
+    Attributes
+    ----------
+    mass, damping, stiffness : ndarray, shape (10 n, 10 n)
+        Block-diagonal M, C, K.
+    gravity : ndarray, shape (10 n,)
+        Weight loads M g on the bounce DOFs [N].
+    wheel_dofs : ndarray, shape (4 n,)
+        Index of each wheelset's bounce DOF, leading wheelset first.
+    wheel_offsets : ndarray, shape (4 n,)
+        Wheelset positions relative to the leading vehicle's centre [m].
+    """
+
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    gravity: np.ndarray
+    wheel_dofs: np.ndarray
+    wheel_offsets: np.ndarray
+    count: int
+
+    @property
+    def n_dofs(self) -> int:
+        """Number of vehicle DOFs."""
+        return self.mass.shape[0]
+
+    @property
+    def weight(self) -> float:
+        """Total weight of the train [N]."""
+        return float(self.gravity.sum())
+
+
+def _single_vehicle(cfg: SimulationConfig) -> tuple[np.ndarray, ...]:
+    v = cfg.vehicle
+    scale = v.car_body_scale
+    mc, jc = v.car_body_mass * scale, v.car_body_pitch_inertia * scale
+    lc, lt = v.bogie_semi_spacing, v.semi_wheelbase
+    mass = np.diag([mc, jc, v.bogie_mass, v.bogie_pitch_inertia, v.bogie_mass,
+                    v.bogie_pitch_inertia] + [v.wheelset_mass] * 4)
+    stiffness = np.zeros((10, 10))
+    damping = np.zeros((10, 10))
+    for i, a in enumerate((lc, -lc)):  # secondary: Zc + a phic - Zti
+        c = np.zeros(10)
+        c[0], c[1], c[2 + 2 * i] = 1.0, a, -1.0
+        stiffness += v.secondary_stiffness * np.outer(c, c)
+        damping += v.secondary_damping * np.outer(c, c)
+        for j, b in enumerate((lt, -lt)):  # primary: Zti + b phiti - Zwij
+            c = np.zeros(10)
+            c[2 + 2 * i], c[3 + 2 * i], c[6 + 2 * i + j] = 1.0, b, -1.0
+            stiffness += v.primary_stiffness * np.outer(c, c)
+            damping += v.primary_damping * np.outer(c, c)
+    gravity = G * np.diag(mass) * np.array([1, 0, 1, 0, 1, 0, 1, 1, 1, 1])
+    offsets = np.array([lc + lt, lc - lt, -lc + lt, -lc - lt])
+    return mass, damping, stiffness, gravity, offsets
+
+
+def build_vehicle(cfg: SimulationConfig) -> VehicleModel:
+    """Assemble the train of ``cfg.vehicle.count`` Manchester-type vehicles."""
+    n = cfg.vehicle.count
+    mass, damping, stiffness, gravity, offsets = _single_vehicle(cfg)
+    eye = np.eye(n)
+    return VehicleModel(
+        mass=np.kron(eye, mass),
+        damping=np.kron(eye, damping),
+        stiffness=np.kron(eye, stiffness),
+        gravity=np.tile(gravity, n),
+        wheel_dofs=np.concatenate([10 * k + _WHEELS for k in range(n)]),
+        wheel_offsets=np.concatenate([offsets - k * cfg.vehicle.spacing for k in range(n)]),
+        count=n,
+    )
