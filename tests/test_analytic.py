@@ -9,6 +9,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from slabtrack import analytic
 from slabtrack.analytic import (
     QUANTITIES,
     DoubleBeam,
@@ -223,16 +224,19 @@ def test_hh_table_1_max_rail_deflection(speed, reference):
     assert w_max * 1e3 / (KN / 1e3) == pytest.approx(reference, rel=0.03)
 
 
-@pytest.mark.parametrize("speed", [200.0, 385.0, 450.0])
-def test_near_critical_speed_residue_equals_quadrature(speed):
-    """Near and above the critical speed the two integration methods agree.
+@pytest.mark.parametrize(
+    ("speed", "frequency"), [(200.0, 0.0), (385.0, 0.0), (450.0, 0.0), (150.0, 25.0)]
+)
+def test_near_critical_speed_residue_equals_quadrature(speed, frequency):
+    """Near and above the critical speed (and for a harmonic load) the two methods agree.
 
     Source: independent evaluation of the same integral (residue sum vs adaptive QUADPACK
-    with breakpoints at the near-poles). Tolerance: 1e-8 relative to the peak.
+    with breakpoints at the near-poles; s = 1e-6 m exercises the slow-oscillation tail).
+    Tolerance: 1e-8 relative to the peak.
     """
-    s = np.array([-20.0, -3.0, -0.16, 0.0, 1.0, 10.0])
-    res = moving_load_response(HH, speed, s, KN)
-    quad = moving_load_response(HH, speed, s, KN, method="quadrature")
+    s = np.array([-20.0, -3.0, -0.16, 0.0, 1e-6, 1.0, 10.0])
+    res = moving_load_response(HH, speed, s, KN, frequency, t=0.003)
+    quad = moving_load_response(HH, speed, s, KN, frequency, t=0.003, method="quadrature")
     assert quad.method == "quadrature"
     for name in QUANTITIES:
         assert _rel_err(getattr(quad, name), getattr(res, name)) < 1e-8, name
@@ -381,6 +385,21 @@ def test_moving_response_satisfies_the_beam_equations(frequency):
     ]
     for terms in (rail, slab):
         assert abs(sum(terms)) < 1e-5 * max(abs(term) for term in terms)
+
+
+def test_residue_falls_back_to_quadrature_for_coincident_poles(monkeypatch):
+    """If poles (nearly) coincide the residue sum is not used; the result says so.
+
+    Source: design of ``moving_load_response`` (forced here by a huge coincidence
+    tolerance). Tolerance: 1e-8 relative to the exact residue result.
+    """
+    s = np.array([-2.0, 0.0, 1.5])
+    exact = moving_load_response(HH, 385.0, s, KN)
+    monkeypatch.setattr(analytic, "_COINCIDENT_TOL", 10.0)
+    fallback = moving_load_response(HH, 385.0, s, KN)
+    assert fallback.method == "quadrature"
+    for name in QUANTITIES:
+        assert _rel_err(getattr(fallback, name), getattr(exact, name)) < 1e-8, name
 
 
 def test_undamped_beam_above_critical_speed_is_rejected():

@@ -71,6 +71,7 @@ References
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, fields
@@ -362,7 +363,7 @@ def _pole_expansion(symbols: Symbols) -> _PoleExpansion:
     if np.min(gaps) < _COINCIDENT_TOL * np.max(np.abs(poles)):
         raise _IllConditioned
     dden = den.deriv()(poles)
-    residues = np.array([Polynomial(np.asarray(num.coef, complex))(poles) / dden for num in nums])
+    residues = np.array([num(poles) / dden for num in nums])
     return _PoleExpansion(poles=poles, residues=residues)
 
 
@@ -448,9 +449,16 @@ def _quadrature(
                 if omega == 0.0:
                     total += integrate.quad(f, xi_top, np.inf, **kw)[0]
                 else:
+                    # QAWF wants many cycles per decay length: for tiny |s| integrate the
+                    # first 10 periods of the tail with QAWO, decade by decade.
+                    start = max(xi_top, 20 * np.pi / omega)
+                    n_dec = int(np.ceil(np.log10(start / xi_top)))
+                    decades = np.geomspace(xi_top, start, n_dec + 1) if n_dec else [xi_top]
+                    for a, b in itertools.pairwise(decades):
+                        total += integrate.quad(f, a, b, weight=weight, wvar=omega, **kw)[0]
                     total += integrate.quad(
                         f,
-                        xi_top,
+                        start,
                         np.inf,
                         weight=weight,
                         wvar=omega,
@@ -653,7 +661,9 @@ def max_response(beam: DoubleBeam, speed: float, load: float = 1.0) -> dict[str,
         def evaluate(s_values: np.ndarray) -> np.ndarray:
             return _quadrature(symbols, poles, np.atleast_1d(s_values), True, 1e-10, 50.0).real
 
-        grid = _search_grid(poles)[::16]
+        # Quadrature costs ~10 ms per point: bracket on +-2 of the longest wavelengths.
+        half = 4 * np.pi / np.min(np.abs(poles))
+        grid = np.linspace(-half, half, 81)
     else:
 
         def evaluate(s_values: np.ndarray) -> np.ndarray:

@@ -67,7 +67,9 @@ def run_command(
         list[str] | None,
         typer.Option("--set", "-s", help="Override a value: dotted.key=value (repeatable)."),
     ] = None,
-    out_file: Annotated[Path | None, typer.Option("--out", "-o", help="Write NetCDF here.")] = None,
+    out_file: Annotated[
+        Path | None, typer.Option("--out", "-o", help="Write NetCDF here.")
+    ] = None,
     plot: Annotated[Path | None, typer.Option("--plot", help="Write the figure here.")] = None,
     force: Annotated[bool, typer.Option("--force", help="Overwrite existing outputs.")] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
@@ -104,7 +106,9 @@ def _simulate_with_progress(simulate, cfg, quiet: bool):  # noqa: ANN001, ANN202
         TimeRemainingColumn(), console=err, transient=True,
     ) as bar:  # fmt: skip
         task = bar.add_task("steps", total=None)
-        return simulate(cfg, progress=lambda done, total: bar.update(task, completed=done, total=total))
+        return simulate(
+            cfg, progress=lambda done, total: bar.update(task, completed=done, total=total)
+        )
 
 
 def _print_summary(result) -> None:  # noqa: ANN001
@@ -132,7 +136,8 @@ def _print_summary(result) -> None:  # noqa: ANN001
     out.print(
         f"{attrs['steps_done']} of {attrs['n_steps']} steps of {attrs['time_step']:g} s, "
         f"{attrs['track_dofs']} track DOFs + {attrs['vehicle_dofs']} vehicle DOFs; "
-        f"solver {attrs['solver_time']:.3f} s, wall {attrs['wall_time']:.3f} s; status {attrs['status']}"
+        f"solver {attrs['solver_time']:.3f} s, wall {attrs['wall_time']:.3f} s; "
+        f"status {attrs['status']}"
     )
 
 

@@ -123,6 +123,9 @@ class PadsConfig(_Section):
         description="continuous layer, or discrete pads of k1*spacing, c1*spacing",
     )
     spacing: Length = Field(0.6, gt=0, description="fastener spacing for discrete pads [m]")
+    offset: Length = Field(
+        -1.0, description="position of the first discrete pad [m]; negative: spacing / 2"
+    )
 
 
 class SlabConfig(_Section):
@@ -134,7 +137,9 @@ class SlabConfig(_Section):
     reference_mass: MassPerLength = Field(
         3500.0, gt=0, description="m2 at the reference thickness [kg/m]"
     )
-    reference_thickness: Length = Field(0.3, gt=0, description="thickness d0 of the EI2, m2 above [m]")
+    reference_thickness: Length = Field(
+        0.3, gt=0, description="thickness d0 of the EI2, m2 above [m]"
+    )
     thickness: Length = Field(0.3, gt=0, description="slab thickness d: EI2 ~ d^3, m2 ~ d [m]")
     segment_length: Length = Field(
         0.0, ge=0, description="length of discontinuous slab segments [m]; 0: continuous slab"
@@ -161,6 +166,9 @@ class BearingsConfig(_Section):
         description="continuous layer, or discrete bearings of k2*spacing, c2*spacing",
     )
     spacing: Length = Field(1.0, gt=0, description="bearing spacing for discrete bearings [m]")
+    offset: Length = Field(
+        -1.0, description="position of the first discrete bearing [m]; negative: spacing / 2"
+    )
 
 
 class VehicleConfig(_Section):
@@ -202,7 +210,9 @@ class VehicleConfig(_Section):
     primary_damping: Damping = Field(8e3, ge=0, description="Cp per wheelset [N s/m]")
     secondary_stiffness: Stiffness = Field(0.86e6, gt=0, description="Ks per bogie [N/m]")
     secondary_damping: Damping = Field(40e3, ge=0, description="Cs per bogie [N s/m]")
-    bogie_semi_spacing: Length = Field(9.5, gt=0, description="lc: half the bogie centre distance [m]")
+    bogie_semi_spacing: Length = Field(
+        9.5, gt=0, description="lc: half the bogie centre distance [m]"
+    )
     semi_wheelbase: Length = Field(1.28, gt=0, description="lt: half the bogie wheelbase [m]")
     loads: _quantity_list("N") = Field(
         [1000.0], description="moving_load model: magnitudes of the moving forces [N]"
@@ -285,9 +295,16 @@ class SolverConfig(_Section):
 
     time_step: Time = Field(1e-4, gt=0, description="Newmark time step dt [s]")
     beta: float = Field(0.25, gt=0, le=0.5, description="Newmark beta (1/4: average acceleration)")
-    gamma: float = Field(0.5, ge=0.5, le=1.0, description="Newmark gamma (1/2: no numerical damping)")
+    gamma: float = Field(
+        0.5, ge=0.5, le=1.0, description="Newmark gamma (1/2: no numerical damping)"
+    )
     duration: Time = Field(
         0.0, ge=0, description="simulated time [s]; 0: until the leading axle reaches end_position"
+    )
+    start: Literal["moving", "static"] = Field(
+        "moving",
+        description="initial state: static equilibrium with the quasi-static velocities of "
+        "the moving load (moving), or static equilibrium at rest (static)",
     )
     contact_tolerance: float = Field(
         1e-12, gt=0, lt=1e-3, description="Newton tolerance on the Hertz compression (relative)"
@@ -453,9 +470,7 @@ def _consistency_problems(cfg: SimulationConfig) -> list[tuple[str, Any, str]]:
         p.append(("vehicle.end_position", end, f"must lie on the track, 0 .. {trk.length} m"))
     if cfg.solver.duration == 0:
         if veh.speed == 0:
-            p.append(
-                ("solver.duration", 0.0, "must be given (> 0) when vehicle.speed is 0")
-            )
+            p.append(("solver.duration", 0.0, "must be given (> 0) when vehicle.speed is 0"))
         elif end <= front and front <= trk.length:
             p.append(
                 (
@@ -565,7 +580,9 @@ def preset_data(name: str) -> dict:
     if name not in PRESETS:
         close = difflib.get_close_matches(name, PRESETS, n=1)
         hint = f"; did you mean {close[0]!r}?" if close else ""
-        raise ConfigError([("preset", name, f"unknown preset{hint} (known: {', '.join(PRESETS)})")])
+        raise ConfigError(
+            [("preset", name, f"unknown preset{hint} (known: {', '.join(PRESETS)})")]
+        )
     text = resources.files("slabtrack.presets").joinpath(f"{name}.toml").read_text()
     return tomllib.loads(text)
 
@@ -610,7 +627,8 @@ def load_config(
         try:
             text = path.read_text()
         except OSError as exc:
-            raise ConfigError([("config file", str(path), f"cannot be read ({exc.strerror})")])
+            problem = f"cannot be read ({exc.strerror})"
+            raise ConfigError([("config file", str(path), problem)]) from None
         try:
             file_data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
@@ -634,7 +652,7 @@ def dump_toml(cfg: SimulationConfig) -> str:
         "# slabtrack configuration (all values in SI units; strings with units such as",
         '# "80 km/h" are accepted too)',
     ]
-    for section_name, section_field in SimulationConfig.model_fields.items():
+    for section_name in SimulationConfig.model_fields:
         section = getattr(cfg, section_name)
         doc = (type(section).__doc__ or "").strip().splitlines()[0]
         lines += ["", f"[{section_name}]", f"# {doc}"]

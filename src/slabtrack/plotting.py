@@ -9,7 +9,10 @@ from typing import Any
 def _pyplot():  # noqa: ANN202
     import matplotlib
 
-    if matplotlib.get_backend().lower() not in ("agg", "module://matplotlib_inline.backend_inline"):
+    if matplotlib.get_backend().lower() not in (
+        "agg",
+        "module://matplotlib_inline.backend_inline",
+    ):
         try:
             matplotlib.use("Agg")
         except Exception:  # noqa: BLE001 - an interactive session keeps its backend
@@ -68,7 +71,9 @@ def plot_result(result: Any, path: str | Path | None = None, axes: Any = None, s
     ax = axes[4]
     if "contact_force" in ds:
         for w in ds.wheel.values:
-            ax.plot(xaxis, ds.contact_force.sel(wheel=w).values * 1e-3, lw=1.0, label=f"wheelset {w}")
+            ax.plot(
+                xaxis, ds.contact_force.sel(wheel=w).values * 1e-3, lw=1.0, label=f"wheelset {w}"
+            )
         ax.set_ylabel("contact force [kN]")
         ax.legend(ncol=4, fontsize="small")
     else:

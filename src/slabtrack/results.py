@@ -38,7 +38,10 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
                 f"{beam} vertical {name} (positive down)",
             )  # fmt: skip
     data["rail_moment"] = _var(
-        ("time", "sensor"), -ei1 * p[:, 0, 2 * ns : 3 * ns], "N m", "rail bending moment (sagging +)"
+        ("time", "sensor"),
+        -ei1 * p[:, 0, 2 * ns : 3 * ns],
+        "N m",
+        "rail bending moment (sagging +)",
     )
     data["slab_moment"] = _var(
         ("time", "sensor"), -ei2 * p[:, 0, 3 * ns :], "N m", "slab bending moment (sagging +)"
@@ -47,7 +50,9 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
         ("time",), raw.foundation, "N", "total force of the bearings on the foundation (down +)"
     )
     ext = raw.probe_extremes
-    data["rail_deflection_range"] = _var(("bound", "sensor"), ext[:, :ns], "m", "every-step extremes")
+    data["rail_deflection_range"] = _var(
+        ("bound", "sensor"), ext[:, :ns], "m", "every-step extremes"
+    )
     data["slab_deflection_range"] = _var(
         ("bound", "sensor"), ext[:, ns : 2 * ns], "m", "every-step extremes"
     )
@@ -155,7 +160,9 @@ def atomic_write(path: str | Path, write: Any, *, force: bool = True) -> Path:
     if path.exists() and not force:
         raise FileExistsError(f"{path} exists; use --force to overwrite it")
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(
+        prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}", dir=path.parent
+    )
     os.close(fd)
     try:
         write(Path(tmp))

@@ -14,9 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..config import SimulationConfig
+from ..config import IrregularityConfig, SimulationConfig
 from ..contact import hertz_coefficient
-from ..config import IrregularityConfig
 from ..irregularity import make_profile
 from ..track import TrackModel, assemble_track
 from ..vehicle import VehicleModel, build_vehicle
@@ -126,136 +125,209 @@ def _load_vector(track: TrackModel, x0: np.ndarray, loads: np.ndarray) -> np.nda
     return f
 
 
+class Simulation:
+    """A prepared run: constant matrices factorised, static equilibrium found,
+    output arrays allocated.  :meth:`advance` steps it; :meth:`raw` collects.
+
+    Parameters
+    ----------
+    cfg : SimulationConfig
+        The validated configuration.
+    """
+
+    def __init__(self, cfg: SimulationConfig):
+        self.started = time.perf_counter()
+        self.cfg = cfg
+        self.track = track = assemble_track(cfg)
+        self.vehicle = vehicle = build_vehicle(cfg) if cfg.vehicle.model == "manchester" else None
+        self.dt = dt = cfg.solver.time_step
+        self.newmark = nm = newmark_constants(dt, cfg.solver.beta, cfg.solver.gamma)
+        keff = track.stiffness + nm[0] * track.mass + nm[1] * track.damping
+        self.bandwidth = bw = bandwidth(
+            abs(track.stiffness) + abs(track.mass) + abs(track.damping)
+        )
+        self.factor = cholesky_rows(keff, bw)
+        self.m_rows, self.c_rows = to_rows(track.mass, bw), to_rows(track.damping, bw)
+
+        self.wheel_x0, self.load_x0, self.loads = _initial_positions(cfg, vehicle)
+        self.profile = irregularity_profile(cfg.irregularity)
+        per_wheel = cfg.contact.coefficient or hertz_coefficient(
+            cfg.contact.wheel_radius, cfg.contact.profile
+        )
+        self.coefficient = cfg.contact.wheels_per_axle * per_wheel
+        self.static = static = self._static_at(0.0)
+        n = track.n_dofs
+        self.u = np.append(static.track, 0.0)
+        self.v, self.a = np.zeros(n + 1), np.zeros(n + 1)
+        z_rate = self._quasi_static_velocity(n)
+        if vehicle is not None:
+            veh = vehicle.n_dofs // vehicle.count
+            self.veh_m = np.diag(vehicle.mass)[:veh].copy()
+            self.veh_c = vehicle.damping[:veh, :veh].copy()
+            self.veh_k = vehicle.stiffness[:veh, :veh].copy()
+            self.veh_kinv = np.linalg.inv(
+                self.veh_k + nm[0] * np.diag(self.veh_m) + nm[1] * self.veh_c
+            )
+            self.veh_w = vehicle.gravity[:veh].copy()
+            self.wheel_local = vehicle.wheel_dofs[:4].copy()
+            delta_ref = float(np.mean(static.compression))
+        else:
+            self.veh_m, self.veh_w = np.zeros(10), np.zeros(10)
+            self.veh_c, self.veh_kinv = np.zeros((10, 10)), np.zeros((10, 10))
+            self.veh_k = np.zeros((10, 10))
+            self.wheel_local = np.zeros(4, dtype=np.int64)
+            delta_ref = 1.0
+        self.z = static.vehicle.copy()
+        self.zd, self.zdd = z_rate, np.zeros_like(self.z)
+        if vehicle is not None:
+            self.zdd = -np.linalg.solve(vehicle.mass, vehicle.damping @ self.zd)
+        self.delta = static.compression.copy()
+        self.tolerance = cfg.solver.contact_tolerance * delta_ref
+
+        self.n_steps = int(np.floor(cfg.duration / dt + 1e-9))
+        interval = cfg.output.sample_interval
+        self.every = max(1, round(interval / dt)) if interval else 1
+        n_samples = self.n_steps // self.every + 1
+        self.probe_idx, self.probe_w = _probe_table(track, cfg.sensors)
+        nw, nv, npr = len(self.wheel_x0), len(self.z), len(self.probe_idx)
+        self.out_probe = np.full((n_samples, 3, npr), np.nan)
+        self.out_found = np.full(n_samples, np.nan)
+        self.out_force = np.full((n_samples, nw), np.nan)
+        self.out_z = np.full((n_samples, nv), np.nan)
+        self.out_zdd = np.full((n_samples, nv), np.nan)
+        bounds = np.array([[-np.inf], [np.inf]])
+        self.envelope = np.tile(bounds, (4, track.n_elements + 1))
+        self.ext_probe = np.tile(bounds, (1, npr))
+        self.ext_force = np.tile(bounds, (1, nw))
+        self.ext_found = bounds[:, 0].copy()
+        self.counters = np.zeros(2, dtype=np.int64)
+        self.found_k = np.append(track.foundation_stiffness, 0.0)
+        self.found_c = np.append(track.foundation_damping, 0.0)
+        self.kernel = run_steps if cfg.solver.backend == "numba" else run_steps.py_func
+        self.rail_el = np.where(track.rail_element_dofs < 0, n, track.rail_element_dofs)
+        self.slab_el = np.where(track.slab_dofs < 0, n, track.slab_dofs)
+        self.steps_done = 0
+        self.status, self.message = "complete", ""
+        self.solver_time = 0.0
+
+    def _static_at(self, shift: float):  # noqa: ANN202
+        """Static equilibrium with every wheelset and load moved ``shift`` metres ahead."""
+        wheels, loads = self.wheel_x0 + shift, self.load_x0 + shift
+        return static_equilibrium(
+            self.track, self.vehicle, wheels, self.profile(wheels), self.coefficient,
+            _load_vector(self.track, loads, self.loads),
+        )  # fmt: skip
+
+    def _quasi_static_velocity(self, n: int) -> np.ndarray:
+        """Start on the moving quasi-static state: rates ``v d(static)/dx`` by central
+        differences, and the accelerations that balance them (``M a0 = -C v0``).
+
+        Starting at rest instead would jolt the system by ``v w'(x0)`` under each wheel.
+        """
+        speed = self.cfg.vehicle.speed
+        if speed == 0 or self.cfg.solver.start == "static":
+            return np.zeros_like(self.static.vehicle)
+        h = 1e-3 * self.track.element_length
+        ahead, behind = self._static_at(h), self._static_at(-h)
+        self.v[:n] = speed * (ahead.track - behind.track) / (2 * h)
+        import scipy.sparse.linalg as spla
+
+        self.a[:n] = spla.spsolve(self.track.mass.tocsc(), -(self.track.damping @ self.v[:n]))
+        return speed * (ahead.vehicle - behind.vehicle) / (2 * h)
+
+    def irregularity_under_wheels(self, first: int, count: int) -> np.ndarray:
+        """r at every wheelset for steps ``first+1 .. first+count``, shape (count, nw)."""
+        nw = len(self.wheel_x0)
+        if nw == 0 or self.cfg.irregularity.type == "smooth":
+            return np.zeros((count, nw))
+        t = (first + 1 + np.arange(count)) * self.dt
+        x = self.wheel_x0[None, :] + self.cfg.vehicle.speed * t[:, None]
+        return np.ascontiguousarray(self.profile(x), dtype=float)
+
+    def advance(self, count: int) -> bool:
+        """Take up to ``count`` more steps; False (with status, message) on failure."""
+        count = min(count, self.n_steps - self.steps_done)
+        if count <= 0 and self.steps_done > 0:
+            return True
+        cfg = self.cfg
+        started = time.perf_counter()
+        code, steps, _ = self.kernel(
+            self.steps_done, count, self.dt, self.newmark, self.factor, self.m_rows,
+            self.c_rows, self.u, self.v, self.a, self.rail_el, self.slab_el,
+            self.track.element_length, cfg.vehicle.speed, self.wheel_x0,
+            self.irregularity_under_wheels(self.steps_done, count), self.coefficient,
+            self.tolerance, cfg.solver.max_iterations, self.delta, self.veh_kinv, self.veh_m,
+            self.veh_c, self.veh_k, self.veh_w, self.wheel_local, self.z, self.zd, self.zdd,
+            self.load_x0, self.loads, 2 * np.pi * cfg.vehicle.load_frequency,
+            self.probe_idx, self.probe_w, self.found_k, self.found_c, self.every,
+            self.out_probe, self.out_found, self.out_force, self.out_z, self.out_zdd,
+            self.envelope, self.ext_probe, self.ext_force, self.ext_found, self.counters,
+        )  # fmt: skip
+        self.solver_time += time.perf_counter() - started
+        self.steps_done += steps
+        if code != OK:
+            self.status = "failed"
+            self.message = _failure_message(
+                code, self.steps_done, self.dt, self.wheel_x0, cfg.vehicle.speed, cfg
+            )
+            return False
+        return True
+
+    def raw(self) -> RawRun:
+        """The arrays computed so far (all of them once the run is complete)."""
+        kept = self.steps_done // self.every + 1
+        return RawRun(
+            config=self.cfg,
+            track=self.track,
+            vehicle=self.vehicle,
+            time=np.arange(kept) * self.every * self.dt,
+            wheel_x0=self.wheel_x0,
+            load_x0=self.load_x0,
+            probes=self.out_probe[:kept],
+            foundation=self.out_found[:kept],
+            contact_force=self.out_force[:kept],
+            vehicle_state=self.out_z[:kept],
+            vehicle_acceleration=self.out_zdd[:kept],
+            envelope=self.envelope,
+            probe_extremes=self.ext_probe,
+            force_extremes=self.ext_force,
+            foundation_extremes=self.ext_found,
+            n_steps=self.n_steps,
+            steps_done=self.steps_done,
+            status=self.status,
+            message=self.message,
+            newton_iterations=int(self.counters[0]),
+            static_iterations=self.static.iterations,
+            wall_time=time.perf_counter() - self.started,
+            solver_time=self.solver_time,
+            bandwidth=self.bandwidth,
+        )
+
+
 def run(
     cfg: SimulationConfig,
     progress: Callable[[int, int], None] | None = None,
 ) -> RawRun:
-    """Run the simulation described by ``cfg`` and return the unlabelled arrays."""
-    started = time.perf_counter()
-    track = assemble_track(cfg)
-    vehicle = build_vehicle(cfg) if cfg.vehicle.model == "manchester" else None
-    dt = cfg.solver.time_step
-    nm = newmark_constants(dt, cfg.solver.beta, cfg.solver.gamma)
-    keff = track.stiffness + nm[0] * track.mass + nm[1] * track.damping
-    bw = bandwidth(abs(track.stiffness) + abs(track.mass) + abs(track.damping))
-    factor = cholesky_rows(keff, bw)
-    m_rows, c_rows = to_rows(track.mass, bw), to_rows(track.damping, bw)
+    """Run the simulation described by ``cfg`` and return the unlabelled arrays.
 
-    wheel_x0, load_x0, loads = _initial_positions(cfg, vehicle)
-    profile = irregularity_profile(cfg.irregularity)
-    per_wheel = cfg.contact.coefficient or hertz_coefficient(
-        cfg.contact.wheel_radius, cfg.contact.profile
-    )
-    coef = cfg.contact.wheels_per_axle * per_wheel
-    static = static_equilibrium(
-        track, vehicle, wheel_x0, profile(wheel_x0), coef, _load_vector(track, load_x0, loads)
-    )
-    n = track.n_dofs
-    u = np.append(static.track, 0.0)
-    v, a = np.zeros(n + 1), np.zeros(n + 1)
-    if vehicle is not None:
-        veh = vehicle.n_dofs // vehicle.count
-        veh_m = np.diag(vehicle.mass)[:veh].copy()
-        veh_c = vehicle.damping[:veh, :veh].copy()
-        veh_k = vehicle.stiffness[:veh, :veh]
-        veh_kinv = np.linalg.inv(veh_k + nm[0] * np.diag(veh_m) + nm[1] * veh_c)
-        veh_w = vehicle.gravity[:veh].copy()
-        wheel_local = vehicle.wheel_dofs[:4].copy()
-        delta_ref = float(np.mean(static.compression))
-    else:
-        veh_m, veh_c, veh_kinv, veh_w = np.zeros(10), np.zeros((10, 10)), np.zeros((10, 10)), np.zeros(10)
-        wheel_local = np.zeros(4, dtype=np.int64)
-        delta_ref = 1.0
-    z = static.vehicle.copy()
-    zd, zdd = np.zeros_like(z), np.zeros_like(z)
-    delta = static.compression.copy()
-
-    n_steps = int(np.floor(cfg.duration / dt + 1e-9))
-    every = max(1, round(cfg.output.sample_interval / dt)) if cfg.output.sample_interval else 1
-    n_samples = n_steps // every + 1
-    sensors = cfg.sensors
-    probe_idx, probe_w = _probe_table(track, sensors)
-    nw, nv = len(wheel_x0), len(z)
-    out_probe = np.full((n_samples, 3, len(probe_idx)), np.nan)
-    out_found = np.full(n_samples, np.nan)
-    out_force = np.full((n_samples, nw), np.nan)
-    out_z = np.full((n_samples, nv), np.nan)
-    out_zdd = np.full((n_samples, nv), np.nan)
-    env = np.tile(np.array([[-np.inf], [np.inf]]), (4, track.n_elements + 1))
-    ext_probe = np.tile(np.array([[-np.inf], [np.inf]]), (1, len(probe_idx)))
-    ext_force = np.tile(np.array([[-np.inf], [np.inf]]), (1, nw))
-    ext_found = np.array([-np.inf, np.inf])
-    counters = np.zeros(2, dtype=np.int64)
-    found_k = np.append(track.foundation_stiffness, 0.0)
-    found_c = np.append(track.foundation_damping, 0.0)
-    kernel = run_steps if cfg.solver.backend == "numba" else run_steps.py_func
-    rail_el = np.where(track.rail_element_dofs < 0, n, track.rail_element_dofs)
-    slab_el = np.where(track.slab_dofs < 0, n, track.slab_dofs)
-    tol = cfg.solver.contact_tolerance * delta_ref
-    speed = cfg.vehicle.speed
-    omega = 2 * np.pi * cfg.vehicle.load_frequency
-
-    status, message, done = "complete", "", 0
-    solver_started = time.perf_counter()
+    The loop runs in chunks of :data:`CHUNK_STEPS`; ``progress(done, total)`` is
+    called after each.  A KeyboardInterrupt between chunks ends the run with
+    status ``interrupted`` and keeps every step computed.
+    """
+    sim = Simulation(cfg)
     try:
-        while done < n_steps or (done == 0 and n_steps == 0):
-            count = min(CHUNK_STEPS, n_steps - done)
-            t_next = (done + 1 + np.arange(count)) * dt
-            if nw and cfg.irregularity.type != "smooth":
-                r = profile(wheel_x0[None, :] + speed * t_next[:, None])
-            else:
-                r = np.zeros((count, nw))
-            code, steps, _ = kernel(
-                done, count, dt, nm, factor, m_rows, c_rows, u, v, a,
-                rail_el, slab_el, track.element_length, speed,
-                wheel_x0, np.ascontiguousarray(r, dtype=float), coef, tol,
-                cfg.solver.max_iterations, delta,
-                veh_kinv, veh_m, veh_c, veh_w, wheel_local, z, zd, zdd,
-                load_x0, loads, omega,
-                probe_idx, probe_w, found_k, found_c, every,
-                out_probe, out_found, out_force, out_z, out_zdd, env, ext_probe, ext_force,
-                ext_found, counters,
-            )  # fmt: skip
-            done += steps
-            if code != OK:
-                status = "failed"
-                message = _failure_message(code, done, dt, wheel_x0, speed, cfg)
-                break
+        while sim.advance(CHUNK_STEPS) and sim.steps_done < sim.n_steps:
             if progress is not None:
-                progress(done, n_steps)
-            if n_steps == 0:
-                break
+                progress(sim.steps_done, sim.n_steps)
+        if progress is not None:
+            progress(sim.steps_done, sim.n_steps)
     except KeyboardInterrupt:
-        status = "interrupted"
-        message = f"interrupted after {done} of {n_steps} steps (t = {done * dt:.6g} s)"
-    solver_time = time.perf_counter() - solver_started
-    kept = done // every + 1
-    return RawRun(
-        config=cfg,
-        track=track,
-        vehicle=vehicle,
-        time=np.arange(kept) * every * dt,
-        wheel_x0=wheel_x0,
-        load_x0=load_x0,
-        probes=out_probe[:kept],
-        foundation=out_found[:kept],
-        contact_force=out_force[:kept],
-        vehicle_state=out_z[:kept],
-        vehicle_acceleration=out_zdd[:kept],
-        envelope=env,
-        probe_extremes=ext_probe,
-        force_extremes=ext_force,
-        foundation_extremes=ext_found,
-        n_steps=n_steps,
-        steps_done=done,
-        status=status,
-        message=message,
-        newton_iterations=int(counters[0]),
-        static_iterations=static.iterations,
-        wall_time=time.perf_counter() - started,
-        solver_time=solver_time,
-        bandwidth=bw,
-    )
+        sim.status = "interrupted"
+        sim.message = (
+            f"interrupted after {sim.steps_done} of {sim.n_steps} steps "
+            f"(t = {sim.steps_done * sim.dt:.6g} s)"
+        )
+    return sim.raw()
 
 
 def _failure_message(code: int, done: int, dt: float, wheel_x0, speed, cfg) -> str:  # noqa: ANN001

@@ -156,9 +156,32 @@ def _update_envelope(values, env, row):  # noqa: ANN001, ANN202
 
 @njit(cache=True)
 def record_state(  # noqa: PLR0913
-    u, v, a, z, zdd, probe_idx, probe_w, found_k, found_c, force, n,
-    sample, out_probe, out_found, out_force, out_z, out_zdd,
-    rail_el, slab_el, length, curv, env, ext_probe, ext_force, ext_found, sampled,
+    u,
+    v,
+    a,
+    z,
+    zdd,
+    probe_idx,
+    probe_w,
+    found_k,
+    found_c,
+    force,
+    n,
+    sample,
+    out_probe,
+    out_found,
+    out_force,
+    out_z,
+    out_zdd,
+    rail_el,
+    slab_el,
+    length,
+    curv,
+    env,
+    ext_probe,
+    ext_force,
+    ext_found,
+    sampled,
 ):  # noqa: ANN001, ANN201
     """Envelopes and extremes every step; a stored sample when ``sampled``."""
     n_probe = probe_idx.shape[0]
@@ -212,14 +235,52 @@ def record_state(  # noqa: PLR0913
 
 @njit(cache=True)
 def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
-    first_step, n_steps, dt, nm,
-    factor, m_rows, c_rows, u, v, a,
-    rail_el, slab_el, length, speed,
-    wheel_x0, irregularity, coef, tol, max_iter, delta,
-    veh_kinv, veh_m, veh_c, veh_w, wheel_local, z, zd, zdd,
-    load_x0, load_p, load_omega,
-    probe_idx, probe_w, found_k, found_c, sample_every,
-    out_probe, out_found, out_force, out_z, out_zdd, env, ext_probe, ext_force, ext_found,
+    first_step,
+    n_steps,
+    dt,
+    nm,
+    factor,
+    m_rows,
+    c_rows,
+    u,
+    v,
+    a,
+    rail_el,
+    slab_el,
+    length,
+    speed,
+    wheel_x0,
+    irregularity,
+    coef,
+    tol,
+    max_iter,
+    delta,
+    veh_kinv,
+    veh_m,
+    veh_c,
+    veh_k,
+    veh_w,
+    wheel_local,
+    z,
+    zd,
+    zdd,
+    load_x0,
+    load_p,
+    load_omega,
+    probe_idx,
+    probe_w,
+    found_k,
+    found_c,
+    sample_every,
+    out_probe,
+    out_found,
+    out_force,
+    out_z,
+    out_zdd,
+    env,
+    ext_probe,
+    ext_force,
+    ext_found,
     counters,
 ):  # noqa: ANN001, ANN201
     """Advance the coupled system ``n_steps`` steps from global step ``first_step``.
@@ -255,37 +316,72 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
         d = delta[k]
         force[k] = coef * d * math.sqrt(d) if d > 0.0 else 0.0
     if first_step == 0:
-        record_state(u, v, a, z, zdd, probe_idx, probe_w, found_k, found_c, force, n,
-                     0, out_probe, out_found, out_force, out_z, out_zdd,
-                     rail_el, slab_el, length, curv, env, ext_probe, ext_force, ext_found,
-                     True)
+        record_state(
+            u,
+            v,
+            a,
+            z,
+            zdd,
+            probe_idx,
+            probe_w,
+            found_k,
+            found_c,
+            force,
+            n,
+            0,
+            out_probe,
+            out_found,
+            out_force,
+            out_z,
+            out_zdd,
+            rail_el,
+            slab_el,
+            length,
+            curv,
+            env,
+            ext_probe,
+            ext_force,
+            ext_found,
+            True,
+        )
     for step in range(first_step, first_step + n_steps):
         t = (step + 1) * dt
         local = step - first_step
-        # 1. track free response, forward half
+        # 1. track free increment (incremental form: Keff du = dF + M(..) + C(..)), forward half
         for i in range(n):
-            ut[i] = a1 * u[i] + a3 * v[i] + a4 * a[i]
-            vt[i] = a2 * u[i] + a5 * v[i] + a6 * a[i]
+            ut[i] = a3 * v[i] + (1.0 + a4) * a[i]
+            vt[i] = (1.0 + a5) * v[i] + a6 * a[i]
         symmetric_band_matvec2(m_rows, ut, c_rows, vt, rhs)
-        amp = math.cos(load_omega * t)
+        amp_new = math.cos(load_omega * t)
+        amp_old = math.cos(load_omega * (t - dt))
         for p in range(load_x0.shape[0]):
-            x = load_x0[p] + speed * t
-            if x < 0.0 or x > track_length:
-                continue
-            e = min(int(x / length), n_el - 1)
+            for side in range(2):
+                x = load_x0[p] + speed * (t - side * dt)
+                if x < 0.0 or x > track_length:
+                    continue
+                e = min(int(x / length), n_el - 1)
+                hermite_at((x - e * length) / length, length, shape)
+                f = load_p[p] * (amp_new if side == 0 else -amp_old)
+                for q in range(4):
+                    rhs[rail_el[e, q]] += f * shape[q]
+        for k in range(nw):  # remove the contact forces of t_n at their positions
+            x = wheel_x0[k] + speed * (t - dt)
+            e = min(max(int(x / length), 0), n_el - 1)
             hermite_at((x - e * length) / length, length, shape)
             for q in range(4):
-                rhs[rail_el[e, q]] += load_p[p] * amp * shape[q]
+                rhs[rail_el[e, q]] -= force[k] * shape[q]
         rhs[n] = 0.0
         forward_substitution(factor, rhs, rhs, 0)
-        # 2. wheel compliances
+        # 2. wheel compliances; rail under each wheel before the increment
         for k in range(nw):
             x = wheel_x0[k] + speed * t
             e = min(max(int(x / length), 0), n_el - 1)
             hermite_at((x - e * length) / length, length, shape)
             s = n
+            w_old = 0.0
             for q in range(4):
                 s = min(s, rail_el[e, q])
+                w_old += shape[q] * u[rail_el[e, q]]
             starts[k] = s
             yk = ys[k]
             for i in range(s, n + 1):
@@ -294,12 +390,13 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
                 yk[rail_el[e, q]] += shape[q]
             yk[n] = 0.0
             forward_substitution(factor, yk, yk, s)
+            delta0[k] = -w_old - irregularity[local, k]
         for j in range(nw):
             sj = starts[j]
             acc = 0.0
             for i in range(sj, n):
                 acc += ys[j, i] * rhs[i]
-            delta0[j] = -acc - irregularity[local, j]
+            delta0[j] -= acc
             for k in range(j, nw):
                 s0 = max(sj, starts[k])
                 acc = 0.0
@@ -308,28 +405,29 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
                 comp[j, k] = acc
                 comp[k, j] = acc
         # 3. vehicle free response
-        for b in range(n_veh):
+        for b in range(n_veh):  # incremental form: no a1 z cancellation at small dt
             o = 10 * b
             for i in range(10):
-                vtilde[i] = a2 * z[o + i] + a5 * zd[o + i] + a6 * zdd[o + i]
+                vtilde[i] = a5 * zd[o + i] + a6 * zdd[o + i]
             for i in range(10):
-                s = veh_w[i] + veh_m[i] * (a1 * z[o + i] + a3 * zd[o + i] + a4 * zdd[o + i])
+                s = veh_w[i] + veh_m[i] * (a3 * zd[o + i] + a4 * zdd[o + i])
                 for c in range(10):
-                    s += veh_c[i, c] * vtilde[c]
+                    s += veh_c[i, c] * vtilde[c] - veh_k[i, c] * z[o + c]
                 vrhs[i] = s
             for i in range(10):
                 s = 0.0
                 for c in range(10):
                     s += veh_kinv[i, c] * vrhs[c]
-                vfree[o + i] = s
+                vfree[o + i] = s  # free increment
             for j in range(4):
-                delta0[4 * b + j] += vfree[o + wheel_local[j]]
+                delta0[4 * b + j] += z[o + wheel_local[j]] + vfree[o + wheel_local[j]]
                 for k in range(4):
                     comp[4 * b + j, 4 * b + k] += veh_kinv[wheel_local[j], wheel_local[k]]
         # 4. Hertz contact, exactly at t_{n+1}
         if nw > 0:
-            iters = solve_contact(delta, delta0, comp, coef, tol, max_iter,
-                                  work_j, work_r, force, trial)
+            iters = solve_contact(
+                delta, delta0, comp, coef, tol, max_iter, work_j, work_r, force, trial
+            )
             if iters < 0:
                 return NEWTON_FAILED, local, 0
             counters[0] += iters
@@ -339,32 +437,55 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
             if fk != 0.0:
                 for i in range(starts[k], n):
                     rhs[i] += fk * ys[k, i]
-        back_substitution(factor, rhs, unew)
+        back_substitution(factor, rhs, unew)  # unew <- du
         total = 0.0
         for i in range(n):
-            du = unew[i] - u[i]
+            du = unew[i]
             anew = a1 * du - a3 * v[i] - a4 * a[i]
             v[i] = a2 * du - a5 * v[i] - a6 * a[i]
             a[i] = anew
-            u[i] = unew[i]
-            total += abs(unew[i])
+            u[i] += du
+            total += abs(u[i])
         for b in range(n_veh):
             o = 10 * b
             for i in range(10):
-                s = vfree[o + i]
+                du = vfree[o + i]
                 for j in range(4):
-                    s -= veh_kinv[i, wheel_local[j]] * force[4 * b + j]
-                du = s - z[o + i]
+                    du -= veh_kinv[i, wheel_local[j]] * force[4 * b + j]
                 anew = a1 * du - a3 * zd[o + i] - a4 * zdd[o + i]
                 zd[o + i] = a2 * du - a5 * zd[o + i] - a6 * zdd[o + i]
                 zdd[o + i] = anew
-                z[o + i] = s
-                total += abs(s)
+                z[o + i] += du
+                total += abs(z[o + i])
         if not math.isfinite(total):
             return NOT_FINITE, local, 0
         done = step + 1
-        record_state(u, v, a, z, zdd, probe_idx, probe_w, found_k, found_c, force, n,
-                     done // sample_every, out_probe, out_found, out_force, out_z, out_zdd,
-                     rail_el, slab_el, length, curv, env, ext_probe, ext_force, ext_found,
-                     done % sample_every == 0)
+        record_state(
+            u,
+            v,
+            a,
+            z,
+            zdd,
+            probe_idx,
+            probe_w,
+            found_k,
+            found_c,
+            force,
+            n,
+            done // sample_every,
+            out_probe,
+            out_found,
+            out_force,
+            out_z,
+            out_zdd,
+            rail_el,
+            slab_el,
+            length,
+            curv,
+            env,
+            ext_probe,
+            ext_force,
+            ext_found,
+            done % sample_every == 0,
+        )
     return OK, n_steps, 0

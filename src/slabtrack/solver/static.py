@@ -40,8 +40,9 @@ class StaticState:
 
 def rail_rows(track: TrackModel, positions: np.ndarray) -> sp.csr_matrix:
     """Sparse matrix whose row j interpolates rail deflection at ``positions[j]``."""
-    return sp.csr_matrix(np.array([track.point_vector(x) for x in positions]).reshape(
-        len(positions), track.n_dofs))
+    return sp.csr_matrix(
+        np.array([track.point_vector(x) for x in positions]).reshape(len(positions), track.n_dofs)
+    )
 
 
 def static_equilibrium(

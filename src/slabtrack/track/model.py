@@ -123,9 +123,10 @@ def _constrained(cfg: SimulationConfig, rail: np.ndarray, slab: np.ndarray) -> l
     return out
 
 
-def _discrete_positions(spacing: float, length: float) -> np.ndarray:
-    """Support positions ``spacing/2 + i spacing`` on [0, L]."""
-    return np.arange(spacing / 2, length + 1e-12, spacing)
+def _discrete_positions(spacing: float, offset: float, length: float) -> np.ndarray:
+    """Support positions ``offset + i spacing`` on [0, L] (offset < 0: spacing / 2)."""
+    first = spacing / 2 if offset < 0 else offset
+    return np.arange(first, length + 1e-9 * spacing, spacing)
 
 
 def assemble_track(cfg: SimulationConfig) -> TrackModel:
@@ -135,7 +136,7 @@ def assemble_track(cfg: SimulationConfig) -> TrackModel:
     on the slab; both either as consistent continuous layers or as discrete
     springs and dashpots placed through the shape functions.
     """
-    l = cfg.track.element_length
+    le = cfg.track.element_length
     n_el = cfg.track.n_elements
     rail, slab, n_full = _number_dofs(cfg)
     rail_el = np.hstack([rail[:-1], rail[1:]])
@@ -152,9 +153,9 @@ def assemble_track(cfg: SimulationConfig) -> TrackModel:
         cols.append(np.tile(dofs, len(dofs)))
         vals.append(block.ravel())
 
-    ke1, me1 = beam_stiffness(ei1, l), beam_mass(m1, l)
-    ke2, me2 = beam_stiffness(ei2, l), beam_mass(m2, l)
-    s_unit = layer_matrix(1.0, l)
+    ke1, me1 = beam_stiffness(ei1, le), beam_mass(m1, le)
+    ke2, me2 = beam_stiffness(ei2, le), beam_mass(m2, le)
+    s_unit = layer_matrix(1.0, le)
     coupling = np.block([[s_unit, -s_unit], [-s_unit, s_unit]])
     for e in range(n_el):
         add("K", rail_el[e], ke1)
@@ -167,12 +168,12 @@ def assemble_track(cfg: SimulationConfig) -> TrackModel:
             add("C", both, c1 * coupling)
 
     def element_at(x: float) -> tuple[int, np.ndarray]:
-        e = min(int(np.floor(x / l + 1e-9)), n_el - 1)
-        return e, hermite_shape(min(max(x / l - e, 0.0), 1.0), l)
+        e = min(int(np.floor(x / le + 1e-9)), n_el - 1)
+        return e, hermite_shape(min(max(x / le - e, 0.0), 1.0), le)
 
     if cfg.pads.layout == "discrete":
         p = cfg.pads.spacing
-        for x in _discrete_positions(p, cfg.track.length):
+        for x in _discrete_positions(p, cfg.pads.offset, cfg.track.length):
             e, shape = element_at(x)
             g = np.concatenate([shape, -shape])
             both = np.concatenate([rail_el[e], slab[e]])
@@ -200,8 +201,8 @@ def assemble_track(cfg: SimulationConfig) -> TrackModel:
         mass=reduce(full["M"]),
         damping=reduce(full["C"]),
         stiffness=reduce(full["K"]),
-        node_x=np.arange(n_el + 1) * l,
-        element_length=l,
+        node_x=np.arange(n_el + 1) * le,
+        element_length=le,
         rail_dofs=index[rail],
         slab_dofs=index[slab],
         foundation_stiffness=k2 * (bearings @ translation)[keep],
@@ -213,17 +214,17 @@ def assemble_track(cfg: SimulationConfig) -> TrackModel:
 
 def _bearing_unit_matrix(cfg, slab, n_full, element_at):  # noqa: ANN001, ANN202
     """Bearing layer matrix per unit stiffness: continuous consistent, or discrete springs."""
-    l = cfg.track.element_length
+    le = cfg.track.element_length
     rows, cols, unit = [], [], []
     if cfg.bearings.layout == "continuous":
-        s_unit = layer_matrix(1.0, l)
+        s_unit = layer_matrix(1.0, le)
         for e in range(cfg.track.n_elements):
             rows.append(np.repeat(slab[e], 4))
             cols.append(np.tile(slab[e], 4))
             unit.append(s_unit.ravel())
     else:
         p = cfg.bearings.spacing
-        for x in _discrete_positions(p, cfg.track.length):
+        for x in _discrete_positions(p, cfg.bearings.offset, cfg.track.length):
             e, shape = element_at(x)
             rows.append(np.repeat(slab[e], 4))
             cols.append(np.tile(slab[e], 4))

@@ -69,8 +69,10 @@ def _single_vehicle(cfg: SimulationConfig) -> tuple[np.ndarray, ...]:
     scale = v.car_body_scale
     mc, jc = v.car_body_mass * scale, v.car_body_pitch_inertia * scale
     lc, lt = v.bogie_semi_spacing, v.semi_wheelbase
-    mass = np.diag([mc, jc, v.bogie_mass, v.bogie_pitch_inertia, v.bogie_mass,
-                    v.bogie_pitch_inertia] + [v.wheelset_mass] * 4)
+    mass = np.diag(
+        [mc, jc, v.bogie_mass, v.bogie_pitch_inertia, v.bogie_mass, v.bogie_pitch_inertia]
+        + [v.wheelset_mass] * 4
+    )
     stiffness = np.zeros((10, 10))
     damping = np.zeros((10, 10))
     for i, a in enumerate((lc, -lc)):  # secondary: Zc + a phic - Zti

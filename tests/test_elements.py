@@ -1,0 +1,89 @@
+"""Beam and layer element matrices (MODEL.md 2) against closed forms and invariants."""
+
+import numpy as np
+import pytest
+
+from slabtrack.track.elements import (
+    beam_mass,
+    beam_stiffness,
+    hermite_curvature,
+    hermite_shape,
+    layer_matrix,
+)
+
+L = 0.7
+EI = 3.2e6
+M = 55.0
+
+
+def test_stiffness_closed_form_entries_and_symmetry():
+    """Textbook Hermite stiffness (e.g. Przemieniecki 1968): K11 = 12EI/l^3,
+    K12 = 6EI/l^2, K22 = 4EI/l, K24 = 2EI/l; exact to rounding (1e-12 rel)."""
+    k = beam_stiffness(EI, L)
+    assert k[0, 0] == pytest.approx(12 * EI / L**3, rel=1e-12)
+    assert k[0, 1] == pytest.approx(6 * EI / L**2, rel=1e-12)
+    assert k[1, 1] == pytest.approx(4 * EI / L, rel=1e-12)
+    assert k[1, 3] == pytest.approx(2 * EI / L, rel=1e-12)
+    np.testing.assert_allclose(k, k.T, rtol=0, atol=0)
+
+
+def test_stiffness_rigid_body_modes_have_no_strain_energy():
+    """Translation (w = 1) and rotation (w = x, theta = 1) are the two zero modes."""
+    k = beam_stiffness(EI, L)
+    translation = np.array([1.0, 0.0, 1.0, 0.0])
+    rotation = np.array([0.0, 1.0, L, 1.0])
+    scale = np.abs(k).max()
+    assert np.abs(k @ translation).max() < 1e-12 * scale
+    assert np.abs(k @ rotation).max() < 1e-12 * scale
+    eig = np.linalg.eigvalsh(k)
+    assert np.sum(eig > 1e-9 * scale) == 2
+
+
+def test_consistent_mass_kinetic_energy_of_rigid_motions():
+    """Rigid translation carries the element mass m l; rotation about the centre
+    carries m l^3 / 12 (exact for cubic Hermite interpolation), to 1e-12."""
+    m = beam_mass(M, L)
+    t = np.array([1.0, 0.0, 1.0, 0.0])
+    r = np.array([-L / 2, 1.0, L / 2, 1.0])
+    assert t @ m @ t == pytest.approx(M * L, rel=1e-12)
+    assert r @ m @ r == pytest.approx(M * L**3 / 12, rel=1e-12)
+    np.testing.assert_allclose(m, m.T, rtol=0, atol=0)
+    assert np.all(np.linalg.eigvalsh(m) > 0)
+
+
+def test_layer_matrix_is_work_equivalent_integral_of_shape_functions():
+    """S_e = k int N^T N dx, checked by 8-point Gauss quadrature (exact for degree 6)."""
+    k = 4.0e7
+    xg, wg = np.polynomial.legendre.leggauss(8)
+    integral = sum(
+        w * np.outer(hermite_shape((x + 1) / 2, L), hermite_shape((x + 1) / 2, L)) * L / 2
+        for x, w in zip(xg, wg, strict=True)
+    )
+    np.testing.assert_allclose(layer_matrix(k, L), k * integral, rtol=1e-12)
+
+
+def test_stiffness_is_integral_of_curvature_products():
+    """K_e = EI int N''^T N'' dx, by Gauss quadrature (exact for degree 2)."""
+    xg, wg = np.polynomial.legendre.leggauss(3)
+    integral = sum(
+        w * np.outer(hermite_curvature((x + 1) / 2, L), hermite_curvature((x + 1) / 2, L)) * L / 2
+        for x, w in zip(xg, wg, strict=True)
+    )
+    np.testing.assert_allclose(beam_stiffness(EI, L), EI * integral, rtol=1e-12)
+
+
+def test_shape_functions_interpolate_nodal_values_and_cubics():
+    """Partition of unity at the nodes and exact reproduction of a cubic w(x)."""
+    np.testing.assert_allclose(hermite_shape(0.0, L), [1, 0, 0, 0], atol=1e-15)
+    np.testing.assert_allclose(hermite_shape(1.0, L), [0, 0, 1, 0], atol=1e-15)
+
+    def w(x):
+        return 0.3 - 1.2 * x + 0.7 * x**2 + 2.1 * x**3
+
+    def dw(x):
+        return -1.2 + 1.4 * x + 6.3 * x**2
+
+    nodal = np.array([w(0.0), dw(0.0), w(L), dw(L)])
+    for xi in np.linspace(0, 1, 7):
+        assert hermite_shape(xi, L) @ nodal == pytest.approx(w(xi * L), rel=1e-12, abs=1e-14)
+        assert hermite_curvature(xi, L) @ nodal == pytest.approx(1.4 + 12.6 * xi * L, rel=1e-12)

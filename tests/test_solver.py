@@ -1,0 +1,303 @@
+"""The coupled Newmark solver (MODEL.md 6): invariants, convergence, twin paths."""
+
+import numpy as np
+import pytest
+import scipy.linalg
+import scipy.sparse.linalg as spla
+
+import slabtrack
+from slabtrack.solver.banded import (
+    back_substitution,
+    bandwidth,
+    cholesky_rows,
+    forward_substitution,
+    symmetric_band_matvec2,
+    to_rows,
+)
+from slabtrack.solver.driver import Simulation, newmark_constants
+from slabtrack.track import assemble_track
+
+from .conftest import small_config
+
+
+def moving_load_config(**updates):
+    base = {
+        "vehicle.model": "moving_load",
+        "vehicle.loads": [1e5],
+        "vehicle.load_offsets": [0.0],
+        "vehicle.start_position": 10.0,
+        "track.length": 40.0,
+    }
+    base.update(updates)
+    return small_config(**base)
+
+
+def test_newmark_constants_average_acceleration():
+    """beta = 1/4, gamma = 1/2: a1 = 4/dt^2, a2 = 2/dt, a3 = 4/dt, a4 = 1, a5 = 1, a6 = 0."""
+    dt = 1e-3
+    np.testing.assert_allclose(
+        newmark_constants(dt), [4 / dt**2, 2 / dt, 4 / dt, 1.0, 1.0, 0.0], rtol=1e-15
+    )
+
+
+@pytest.mark.parametrize("kernel", ["compiled", "python"])
+def test_banded_cholesky_substitutions_match_scipy(kernel):
+    """L L^T x = b through our row-storage substitutions equals scipy's dense solve
+    (rel 1e-10); the band matvec equals the sparse product (rel 1e-13)."""
+    track = assemble_track(small_config(**{"slab.segment_length": 6.0, "track.length": 36.0}))
+    a = track.stiffness + 4e6 * track.mass
+    bw = bandwidth(a)
+    factor = cholesky_rows(a, bw)
+    rng = np.random.default_rng(1)
+    b = rng.standard_normal(a.shape[0])
+    fwd = forward_substitution if kernel == "compiled" else forward_substitution.py_func
+    back = back_substitution if kernel == "compiled" else back_substitution.py_func
+    y = b.copy()
+    fwd(factor, y, y, 0)
+    x = np.empty_like(y)
+    back(factor, y, x)
+    np.testing.assert_allclose(x, scipy.linalg.solve(a.toarray(), b), rtol=1e-10)
+    # a forward solve of a vector that starts at row s leaves rows < s alone
+    s = 40
+    e = np.zeros_like(b)
+    e[s] = 1.0
+    fwd(factor, e, e, s)
+    full = np.zeros_like(b)
+    full[s] = 1.0
+    fwd(factor, full, full, 0)
+    np.testing.assert_allclose(e, full, rtol=0, atol=0)
+    out = np.empty(len(b) + 1)
+    symmetric_band_matvec2(to_rows(track.mass, bw), b, to_rows(track.stiffness, bw), 2 * b, out)
+    np.testing.assert_allclose(
+        out[:-1],
+        track.mass @ b + track.stiffness @ (2 * b),
+        rtol=1e-12,
+        atol=1e-9 * np.abs(track.stiffness @ b).max(),
+    )
+
+
+def test_slow_moving_load_follows_the_static_influence_line():
+    """At v = 0.5 m/s inertia and damping forces are negligible: rail deflection at
+    mid-track equals the static solution for the load at the same place (rel 2e-4
+    of the peak; the quasi-static error is of order c v / k ~ 1e-4)."""
+    cfg = moving_load_config(
+        **{
+            "vehicle.speed": 0.5,
+            "solver.duration": 40.0,
+            "solver.time_step": 2e-3,
+            "output.sample_interval": 0.2,
+        }
+    )
+    res = slabtrack.simulate(cfg)
+    track = assemble_track(cfg)
+    k = track.stiffness.tocsc()
+    sensor = track.point_vector(20.0)
+    xs = res.dataset.load_position.values[:, 0]
+    static = np.array([sensor @ spla.spsolve(k, 1e5 * track.point_vector(x)) for x in xs])
+    dyn = res.dataset.rail_deflection.values[:, 0]
+    assert np.abs(dyn - static).max() < 2e-4 * static.max()
+
+
+def test_one_rail_model_gives_the_same_deflections():
+    """MODEL.md 1: halving every track value and the vehicle, with one wheel per axle,
+    gives the same deflections and half the forces, to 1e-9 of each signal's peak."""
+    cfg = small_config(
+        **{
+            "irregularity.type": "cosine_dip",
+            "irregularity.depth": 5e-4,
+            "irregularity.length": 2.0,
+            "irregularity.position": 22.0,
+            "solver.duration": 0.15,
+        }
+    )
+    half = {}
+    for section, keys in {
+        "rail": ["bending_stiffness", "mass"],
+        "pads": ["stiffness", "damping"],
+        "slab": ["reference_bending_stiffness", "reference_mass"],
+        "bearings": ["stiffness", "damping"],
+        "vehicle": [
+            "axle_load",
+            "car_body_mass",
+            "car_body_pitch_inertia",
+            "bogie_mass",
+            "bogie_pitch_inertia",
+            "wheelset_mass",
+            "primary_stiffness",
+            "primary_damping",
+            "secondary_stiffness",
+            "secondary_damping",
+        ],
+    }.items():
+        for key in keys:
+            half[f"{section}.{key}"] = getattr(getattr(cfg, section), key) / 2
+    half["contact.wheels_per_axle"] = 1
+    whole = slabtrack.simulate(cfg).dataset
+    one = slabtrack.simulate(cfg.with_updates(half)).dataset
+    for name, factor in (
+        ("rail_deflection", 1),
+        ("slab_deflection", 1),
+        ("vehicle_displacement", 1),
+        ("contact_force", 2),
+        ("rail_moment", 2),
+        ("slab_moment", 2),
+        ("foundation_force", 2),
+    ):
+        peak = float(np.abs(whole[name]).max())
+        np.testing.assert_allclose(factor * one[name], whole[name], rtol=0, atol=1e-9 * peak)
+
+
+def test_undamped_energy_balance_is_exact_for_average_acceleration():
+    """Trapezoidal rule identity for M a + K u = f (no damping):
+    E_{n+1} - E_n = (f_n + f_{n+1})/2 . (u_{n+1} - u_n), E = v.M v/2 + u.K u/2.
+    A moving force does work; the identity holds to rounding (rel 1e-9 of E)."""
+    cfg = moving_load_config(
+        **{
+            "pads.damping": 0.0,
+            "bearings.damping": 0.0,
+            "vehicle.speed": 60.0,
+            "solver.time_step": 2e-4,
+            "solver.duration": 0.1,
+        }
+    )
+    sim = Simulation(cfg)
+    m, k = sim.track.mass, sim.track.stiffness
+    n = sim.track.n_dofs
+
+    def load(step):
+        x = sim.load_x0[0] + cfg.vehicle.speed * step * sim.dt
+        return sim.loads[0] * sim.track.point_vector(x)
+
+    def energy():
+        u, v = sim.u[:n], sim.v[:n]
+        return 0.5 * v @ (m @ v) + 0.5 * u @ (k @ u)
+
+    e0 = energy()
+    errors, total = [], 0.0
+    for step in range(sim.n_steps):
+        u_old, e_old = sim.u[:n].copy(), energy()
+        assert sim.advance(1)
+        work = 0.5 * (load(step) + load(step + 1)) @ (sim.u[:n] - u_old)
+        total += work
+        errors.append(energy() - e_old - work)
+    assert abs(total) > 1e-3 * e0  # the load really did work
+    assert np.abs(errors).max() < 1e-9 * e0
+
+
+def _mid_history(dt, duration=0.03, **updates):
+    cfg = small_config(
+        **{
+            "solver.time_step": dt,
+            "solver.duration": duration,
+            "output.sample_interval": 2e-3,
+            "irregularity.type": "harmonic",
+            "irregularity.amplitude": 1e-4,
+            "irregularity.wavelength": 0.9,
+            **updates,
+        }
+    )
+    return slabtrack.simulate(cfg).dataset.rail_deflection.values[:, 0]
+
+
+def _observed_rate(history, dts, dt_ref):
+    ref = history(dt_ref)
+    errs = [np.abs(history(dt) - ref).max() for dt in dts]
+    return np.polyfit(np.log(dts), np.log(errs), 1)[0], errs
+
+
+def test_time_step_convergence_of_the_coupled_run_is_second_order():
+    """Vehicle at 80 km/h over a harmonic irregularity: the mid-track rail
+    deflection converges at second order in dt (Newmark average acceleration).
+    Rate fitted over dt = 2.5e-5 .. 6.25e-6 (the asymptotic range: the rail's
+    shortest element modes, ~1e5 rad/s, are resolved there) against
+    dt = 7.8125e-7 must lie in [1.8, 2.3] (the wheel crossing element nodes,
+    where the Hermite curvature jumps, keeps it a little below 2; measured 1.86)."""
+    rate, errs = _observed_rate(_mid_history, np.array([2.5e-5, 1.25e-5, 6.25e-6]), 7.8125e-7)
+    assert 1.8 <= rate <= 2.3, (errs, rate)
+
+
+def test_time_step_convergence_with_smooth_forcing_is_exactly_second_order():
+    """A fixed harmonic force (30 Hz, no node crossings): rate within [1.95, 2.05]."""
+
+    def history(dt):
+        cfg = small_config(
+            **{
+                "vehicle.model": "moving_load",
+                "vehicle.loads": [1e5],
+                "vehicle.load_offsets": [0.0],
+                "vehicle.start_position": 17.3,
+                "vehicle.speed": 0.0,
+                "vehicle.load_frequency": 30.0,
+                "solver.time_step": dt,
+                "solver.duration": 0.08,
+                "output.sample_interval": 4e-3,
+            }
+        )
+        return slabtrack.simulate(cfg).dataset.rail_deflection.values[:, 0]
+
+    rate, errs = _observed_rate(history, np.array([4e-4, 2e-4, 1e-4]), 6.25e-6)
+    assert 1.95 <= rate <= 2.05, (errs, rate)
+
+
+def test_compiled_loop_matches_its_python_twin():
+    """The numba kernel and the same function interpreted give the same numbers
+    (rel 1e-12): same algorithm, only compilation differs."""
+    cfg = small_config(
+        **{
+            "solver.duration": 0.002,
+            "irregularity.type": "harmonic",
+            "irregularity.amplitude": 1e-4,
+            "irregularity.wavelength": 1.3,
+        }
+    )
+    fast = slabtrack.simulate(cfg).dataset
+    slow = slabtrack.simulate(cfg.with_updates({"solver.backend": "python"})).dataset
+    for name in (
+        "rail_deflection",
+        "slab_moment",
+        "contact_force",
+        "vehicle_acceleration",
+        "rail_moment_max",
+        "foundation_force",
+    ):
+        np.testing.assert_allclose(slow[name], fast[name], rtol=1e-12, atol=1e-14)
+
+
+def test_sampling_keeps_every_step_extremes_and_matches_full_output():
+    """Stored samples every 5 steps equal every 5th step of a full run exactly,
+    and the every-step extremes do not depend on the sampling."""
+    cfg = small_config(**{"solver.duration": 0.02})
+    full = slabtrack.simulate(cfg).dataset
+    sampled = slabtrack.simulate(cfg.with_updates({"output.sample_interval": 5e-4})).dataset
+    np.testing.assert_array_equal(sampled.rail_deflection, full.rail_deflection[::5])
+    np.testing.assert_array_equal(sampled.rail_moment_range, full.rail_moment_range)
+
+
+def test_interrupted_run_keeps_what_was_computed(monkeypatch):
+    """Ctrl-C between chunks: status 'interrupted', the finished steps are kept."""
+    from slabtrack.solver import driver
+
+    monkeypatch.setattr(driver, "CHUNK_STEPS", 50)
+    calls = []
+
+    def progress(done, total):
+        calls.append(done)
+        if done >= 100:
+            raise KeyboardInterrupt
+
+    res = slabtrack.simulate(small_config(), progress=progress)
+    assert res.status == "interrupted" and not res.success
+    assert res.dataset.attrs["steps_done"] == 100
+    assert res.dataset.sizes["time"] == 101
+    assert np.all(np.isfinite(res.dataset.rail_deflection.values))
+
+
+def test_same_configuration_gives_identical_results():
+    """Bit for bit, with a seeded random irregularity."""
+    cfg = small_config(
+        **{"irregularity.type": "fra", "irregularity.n_waves": 200, "irregularity.seed": 7}
+    )
+    a = slabtrack.simulate(cfg).dataset
+    b = slabtrack.simulate(cfg).dataset
+    for name in ("rail_deflection", "contact_force", "rail_moment_max"):
+        np.testing.assert_array_equal(a[name].values, b[name].values)
