@@ -23,8 +23,8 @@ app = typer.Typer(
 config_app = typer.Typer(help="Show configurations.", add_completion=False)
 app.add_typer(config_app, name="config")
 
-out = Console()
-err = Console(stderr=True)
+out = Console(soft_wrap=True)
+err = Console(stderr=True, soft_wrap=True)
 
 BAD_INPUT, FAILED = 2, 1
 _state = {"debug": False}
@@ -139,6 +139,38 @@ def _print_summary(result) -> None:  # noqa: ANN001
         f"solver {attrs['solver_time']:.3f} s, wall {attrs['wall_time']:.3f} s; "
         f"status {attrs['status']}"
     )
+
+
+@app.command("validate")
+def validate_command(
+    out_dir: Annotated[
+        Path, typer.Option("--out", "-o", help="Folder for validation.csv and the figure.")
+    ] = Path("validation"),
+    speeds: Annotated[
+        list[float] | None,
+        typer.Option("--speeds", help="Speeds [m/s] (repeatable); default: Table 1's."),
+    ] = None,
+    element_length: Annotated[
+        float, typer.Option("--element-length", help="FE element length [m].")
+    ] = 0.25,
+    workers: Annotated[int, typer.Option("--workers", "-w", help="Parallel processes.")] = 2,
+    force: Annotated[bool, typer.Option("--force", help="Overwrite existing outputs.")] = False,
+) -> None:
+    """Reproduce the paper's Table 1 / Figure 4 and check the coupled model."""
+    from .validation import run_validation
+
+    if element_length <= 0:
+        raise CliError(f"--element-length = {element_length}: must be > 0")
+    if workers < 1:
+        raise CliError(f"--workers = {workers}: must be at least 1")
+    for v in speeds or []:
+        if not 0 <= v < 1000:
+            raise CliError(f"--speeds {v}: must lie in 0 .. 1000 m/s")
+    csv = out_dir / "validation.csv"
+    _check_output(csv, force)
+    ok = run_validation(out_dir, speeds, element_length, workers, out.print)
+    if not ok:
+        raise CliError("validation failed: an FE error is above its bar", FAILED)
 
 
 @config_app.command("show")

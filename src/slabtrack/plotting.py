@@ -84,3 +84,37 @@ def plot_result(result: Any, path: str | Path | None = None, axes: Any = None, s
     if path is not None:
         fig.savefig(path, dpi=110)
     return fig
+
+
+def plot_validation(rows: list[dict], beam: Any, path: str | Path | None = None, ax: Any = None):  # noqa: ANN201
+    """The paper's Figure 4: max rail deflection per kN against speed.
+
+    Paper reference and paper FEM (its Table 1), our semi-analytic curve (dense
+    in speed) and our FE points.
+    """
+    import numpy as np
+
+    from . import analytic
+
+    plt = _pyplot()
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7.5, 4.5), constrained_layout=True)
+    else:
+        fig = ax.figure
+    speeds = np.linspace(0.0, 460.0, 185)
+    curve = [analytic.max_response(beam, v)["rail_deflection"] * 1e6 for v in speeds]
+    ax.plot(speeds, curve, color="0.3", lw=1.2, label="semi-analytic (infinite double beam)")
+    v = [r["speed_m_s"] for r in rows]
+    ax.plot(v, [r["paper_reference_mm_per_kN"] for r in rows], "s", mfc="none", color="C1",
+            label="paper Table 1, reference")  # fmt: skip
+    ax.plot(v, [r["paper_fem_mm_per_kN"] for r in rows], "^", mfc="none", color="C2",
+            label="paper Table 1, its FEM")  # fmt: skip
+    ax.plot(v, [r["fe_rail_deflection"] for r in rows], "o", ms=4, color="C0",
+            label="slabtrack FE")  # fmt: skip
+    ax.set_xlabel("load speed [m/s]")
+    ax.set_ylabel("max rail deflection [mm/kN]")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    if path is not None:
+        fig.savefig(path, dpi=110)
+    return fig
