@@ -415,14 +415,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--speed", type=float, default=150.0)
     parser.add_argument("--dt", type=float, default=1e-4)
     parser.add_argument("--element-length", type=float, default=0.5)
-    parser.add_argument("--repeats", type=int, default=3, help="timed runs; best is shown")
+    parser.add_argument("--repeats", type=int, default=2, help="timed runs; best is shown")
     parser.add_argument(
-        "--systems", default="BandSPD,BandGeneral,ProfileSPD,UmfPack,SparseSYM",
+        "--systems", default="BandSPD,BandGeneral,ProfileSPD,UmfPack,SparseSYM,SparseGEN",
         help="OpenSees linear systems to time",
     )  # fmt: skip
     parser.add_argument("--modes", default="recorder,loop", help="OpenSees run modes to time")
     args = parser.parse_args(argv)
     cfg = slabtrack_config(args.length, args.speed, args.dt, args.element_length)
+    print("load average at start: %.2f %.2f %.2f" % os.getloadavg())
     print(
         f"track {cfg.track.length:g} m, l = {cfg.track.element_length:g} m, "
         f"{4 * (cfg.track.n_elements + 1)} DOFs, v = {cfg.vehicle.speed:g} m/s, "
@@ -456,11 +457,13 @@ def main(argv: list[str] | None = None) -> int:
         (mode, system), (wall, diff) = min(results.items(), key=lambda kv: kv[1][0])
         print(
             f"fastest OpenSees: {mode} {system} {wall:.3f} s vs slabtrack {wall_s:.3f} s "
-            f"(solver {solver_s:.3f} s): OpenSees / slabtrack = {wall / wall_s:.1f}; "
+            f"(solver {solver_s:.3f} s): OpenSees / slabtrack = {wall / wall_s:.1f} "
+            f"(/ solver_time {wall / solver_s:.1f}); "
             f"max rail deflection {np.max(np.abs(w_s)) * 1e3:.6f} mm, rel diff {diff:.2e}"
         )
         worst = max(d for _, d in results.values())
         print("histories agree to 1e-6 relative" if worst <= 1e-6 else "DISAGREE beyond 1e-6")
+    print("load average at end: %.2f %.2f %.2f" % os.getloadavg())
     return 0
 
 

@@ -7,6 +7,7 @@ Expected errors print one or a few lines on stderr and exit with status 2
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 from typing import Annotated
 
@@ -139,6 +140,61 @@ def _print_summary(result) -> None:  # noqa: ANN001
         f"solver {attrs['solver_time']:.3f} s, wall {attrs['wall_time']:.3f} s; "
         f"status {attrs['status']}"
     )
+
+
+@app.command("sweep")
+def sweep_command(
+    study_file: Annotated[
+        Path | None, typer.Argument(help="Study TOML; default: the paper's Table 3 grid.")
+    ] = None,
+    workers: Annotated[int, typer.Option("--workers", "-w", help="LocalCluster workers.")] = 2,
+    scheduler: Annotated[
+        str | None, typer.Option("--scheduler", help="Address of a running Dask scheduler.")
+    ] = None,
+    out_dir: Annotated[Path, typer.Option("--out", "-o", help="Output folder.")] = Path("sweep"),
+    retry_failed: Annotated[
+        bool, typer.Option("--retry-failed", help="Run recorded failures again.")
+    ] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    """Run a parameter study on Dask; re-running finishes what is missing."""
+    from .studies import load_study, run_study, write_outputs
+
+    if workers < 1:
+        raise CliError(f"--workers = {workers}: must be at least 1")
+    study = load_study(study_file)
+    started = time.perf_counter()
+    try:
+        summary = _run_study_with_progress(run_study, study, out_dir, workers, scheduler,
+                                           retry_failed, quiet)  # fmt: skip
+    except KeyboardInterrupt:
+        write_outputs(study, out_dir)
+        raise CliError(
+            f"interrupted; finished cases are kept in {out_dir}/cases: run the same command "
+            "again to compute the rest", 130,
+        ) from None
+    paths = write_outputs(study, out_dir)
+    out.print(
+        f"{len(study.cases)} cases: {summary['computed']} computed, {summary['skipped']} "
+        f"already done, {summary['failed']} failed; {time.perf_counter() - started:.1f} s "
+        f"wall (cluster start included)"
+    )
+    out.print("wrote " + ", ".join(str(p) for p in paths.values()))
+    if summary["failed"]:
+        raise CliError(f"{summary['failed']} case(s) failed: see {out_dir}/report.md", FAILED)
+
+
+def _run_study_with_progress(run_study, study, out_dir, workers, scheduler, retry, quiet):  # noqa: ANN001, ANN202
+    kwargs = {"workers": workers, "scheduler": scheduler, "retry_failed": retry}
+    if quiet or not err.is_terminal:
+        return run_study(study, out_dir, **kwargs)
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeRemainingColumn
+
+    with Progress("cases", BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(),
+                  console=err, transient=True) as bar:  # fmt: skip
+        task = bar.add_task("cases", total=len(study.cases))
+        return run_study(study, out_dir, progress=lambda d, t: bar.update(task, completed=d),
+                         **kwargs)  # fmt: skip
 
 
 @app.command("validate")

@@ -1,0 +1,349 @@
+"""Parameter studies: grids or lists of cases over any configuration key, run on Dask.
+
+A study file (TOML)::
+
+    [study]
+    name = "table3"
+    preset = "paper"            # or: config = "base.toml"
+    seeds = 0                   # >0: that many random-irregularity seeds per case
+    [study.set]                 # fixed overrides of the base
+    "solver.time_step" = 1e-4
+    [study.grid]                # full factorial over dotted keys ...
+    "slab.thickness" = [0.2, 0.3, 0.4]
+    "bearings.stiffness" = ["25 MN/m^2", "50 MN/m^2"]
+    # ... or an explicit list:  [[study.cases]]  "slab.thickness" = 0.2
+
+Every finished case is written at once, atomically, to ``OUT/cases/<digest>.json``
+(the digest hashes the case's full configuration), so a re-run computes only
+what is missing and yields the same table.  A failed case is recorded with its
+error and does not stop the others.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import time
+import tomllib
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .config import ConfigError, SimulationConfig, load_config
+
+METRICS = (
+    "max_rail_deflection",
+    "max_slab_deflection",
+    "max_rail_moment",
+    "max_slab_moment",
+    "max_contact_force",
+    "min_contact_force",
+    "max_foundation_force",
+)
+"""Metrics collected per case (at the first sensor, mid-track by default)."""
+
+TABLE3_GRID = {
+    "slab.thickness": [0.2, 0.3, 0.4],
+    "bearings.stiffness": [25e6, 50e6, 70e6, 110e6],
+    "vehicle.axle_load": [11000.0, 14500.0, 20000.0],
+}
+"""The paper's Table 3 (MODEL.md 7.3): 3 x 4 x 3 = 36 cases."""
+
+
+@dataclass(frozen=True)
+class Case:
+    """One run of a study: its parameter values, seed and validated configuration."""
+
+    index: int
+    params: dict[str, Any]
+    seed: int | None
+    config: SimulationConfig
+
+    @property
+    def digest(self) -> str:
+        """Hash of the full configuration: the case's identity on disk."""
+        return self.config.digest()
+
+
+@dataclass
+class Study:
+    """A parameter study: the base configuration and the cases derived from it."""
+
+    name: str
+    base: SimulationConfig
+    keys: list[str]
+    cases: list[Case]
+    grid: dict[str, list[Any]] | None = None
+    metrics: tuple[str, ...] = METRICS
+    source: dict = field(default_factory=dict)
+
+
+def _si_value(cfg: SimulationConfig, key: str) -> Any:
+    node: Any = cfg
+    for part in key.split("."):
+        node = getattr(node, part)
+    return node
+
+
+def build_study(spec: dict | None = None, *, base_dir: Path | None = None) -> Study:
+    """Build a :class:`Study` from the parsed ``[study]`` table (None: the paper's Table 3).
+
+    Raises
+    ------
+    ConfigError
+        Naming the study key and what is wrong, or the case whose configuration
+        is invalid.
+    """
+    spec = dict(spec or {"name": "table3", "preset": "paper", "grid": TABLE3_GRID})
+    allowed = {"name", "preset", "config", "seeds", "set", "grid", "cases", "metrics"}
+    unknown = sorted(set(spec) - allowed)
+    if unknown:
+        raise ConfigError([(f"study.{unknown[0]}", spec[unknown[0]],
+                            f"unknown key (known: {', '.join(sorted(allowed))})")])  # fmt: skip
+    if "grid" in spec and "cases" in spec:
+        raise ConfigError([("study.cases", "...", "give either study.grid or study.cases")])
+    config_path = spec.get("config")
+    if config_path is not None and base_dir is not None:
+        config_path = base_dir / config_path
+    base = load_config(config_path, preset=spec.get("preset"), overrides=spec.get("set", {}))
+    metrics = tuple(spec.get("metrics", METRICS))
+    bad = [m for m in metrics if m not in METRICS]
+    if bad:
+        raise ConfigError([("study.metrics", bad, f"unknown metric (known: {', '.join(METRICS)})")])
+    seeds = spec.get("seeds", 0)
+    if not isinstance(seeds, int) or seeds < 0:
+        raise ConfigError([("study.seeds", seeds, "must be a whole number >= 0")])
+    if seeds and base.irregularity.type not in ("fra", "german"):
+        raise ConfigError([("study.seeds", seeds, "needs a random irregularity (irregularity."
+                            f"type fra or german), the base has {base.irregularity.type!r}")])  # fmt: skip
+    grid = spec.get("grid")
+    if grid is not None:
+        if not isinstance(grid, dict) or not grid:
+            raise ConfigError([("study.grid", grid, "must map dotted keys to lists of values")])
+        for key, values in grid.items():
+            if not isinstance(values, list) or not values:
+                raise ConfigError([(f"study.grid.{key}", values, "must be a non-empty list")])
+        keys = list(grid)
+        rows = [dict(zip(keys, combo, strict=True)) for combo in itertools.product(*grid.values())]
+    else:
+        rows = spec.get("cases")
+        if not isinstance(rows, list) or not rows or not all(isinstance(r, dict) for r in rows):
+            raise ConfigError([("study", "...", "give study.grid or a list of [[study.cases]]")])
+        keys = list(dict.fromkeys(k for r in rows for k in r))
+    cases: list[Case] = []
+    for row in rows:
+        for seed in range(seeds) if seeds else [None]:
+            updates = dict(row) | ({"irregularity.seed": seed} if seed is not None else {})
+            try:
+                cfg = base.with_updates(updates)
+            except ConfigError as exc:
+                where = ", ".join(f"{k}={v!r}" for k, v in row.items())
+                raise ConfigError([(f"study case ({where})", p[1], f"{p[0]}: {p[2]}")
+                                   for p in exc.problems]) from None  # fmt: skip
+            params = {k: _si_value(cfg, k) for k in keys}
+            cases.append(Case(len(cases), params, seed, cfg))
+    si_grid = None
+    if grid is not None:
+        si_grid = {k: sorted({c.params[k] for c in cases}) for k in keys}
+    return Study(spec.get("name", "study"), base, keys, cases, si_grid, metrics, spec)
+
+
+def load_study(path: str | Path | None) -> Study:
+    """Read a study TOML file (``[study]`` table); None gives the paper's Table 3."""
+    if path is None:
+        return build_study(None)
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except OSError as exc:
+        raise ConfigError([("study file", str(path), f"cannot be read ({exc.strerror})")]) from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError([("study file", str(path), f"is not valid TOML: {exc}")]) from None
+    if "study" not in data or set(data) != {"study"}:
+        raise ConfigError([("study file", str(path), "must hold exactly one [study] table")])
+    return build_study(data["study"], base_dir=path.parent)
+
+
+# ---- running ----------------------------------------------------------------------
+def run_case(config_json: str) -> dict:
+    """Run one case (on a worker): metrics and wall time, or the error."""
+    from .config import validate
+    from .simulate import simulate
+
+    started = time.perf_counter()
+    try:
+        cfg = validate(json.loads(config_json))
+        res = simulate(cfg)
+        if not res.success:
+            return {"status": "failed", "error": res.message,
+                    "wall_time": time.perf_counter() - started}  # fmt: skip
+        return {"status": "ok", "metrics": res.metrics(), "error": "",
+                "wall_time": time.perf_counter() - started}  # fmt: skip
+    except Exception as exc:  # noqa: BLE001 - recorded, the study goes on
+        return {"status": "failed", "error": f"{type(exc).__name__}: {exc}",
+                "wall_time": time.perf_counter() - started}  # fmt: skip
+
+
+def case_path(out_dir: Path, case: Case) -> Path:
+    """Where a case's record lives."""
+    return out_dir / "cases" / f"{case.digest}.json"
+
+
+def _write_case(out_dir: Path, case: Case, outcome: dict) -> None:
+    from .results import atomic_write
+
+    record = {
+        "digest": case.digest,
+        "index": case.index,
+        "params": case.params,
+        "seed": case.seed,
+        **outcome,
+        "config_toml": case.config.to_toml(),
+    }
+    text = json.dumps(record, indent=1, sort_keys=True)
+    atomic_write(case_path(out_dir, case), lambda p: p.write_text(text))
+
+
+def pending_cases(study: Study, out_dir: Path, retry_failed: bool = False) -> list[Case]:
+    """Cases with no record yet (and failed ones when ``retry_failed``)."""
+    todo = []
+    for case in study.cases:
+        path = case_path(out_dir, case)
+        if not path.exists():
+            todo.append(case)
+        elif retry_failed and json.loads(path.read_text()).get("status") != "ok":
+            todo.append(case)
+    return todo
+
+
+def run_study(
+    study: Study,
+    out_dir: str | Path,
+    *,
+    workers: int = 2,
+    scheduler: str | None = None,
+    retry_failed: bool = False,
+    progress: Callable[[int, int], None] | None = None,
+) -> dict:
+    """Run the missing cases of ``study`` on dask.distributed, writing each as it finishes.
+
+    Parameters
+    ----------
+    study : Study
+        The cases.
+    out_dir : path
+        Output folder; ``cases/`` inside holds one JSON record per case.
+    workers : int
+        Worker processes of the LocalCluster (ignored with ``scheduler``).
+    scheduler : str, optional
+        Address of a running Dask scheduler, e.g. ``tcp://10.0.0.5:8786``.
+    progress : callable, optional
+        ``progress(done, total)`` after each finished case (done counts earlier runs).
+
+    Returns
+    -------
+    dict
+        ``computed``, ``skipped``, ``failed`` counts and ``seconds`` (cluster included).
+    """
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    out_dir = Path(out_dir)
+    (out_dir / "cases").mkdir(parents=True, exist_ok=True)
+    started = time.perf_counter()
+    todo = pending_cases(study, out_dir, retry_failed)
+    total = len(study.cases)
+    done = total - len(todo)
+    failed = 0
+    if progress is not None:
+        progress(done, total)
+    if todo:
+        cluster = None
+        if scheduler is None:
+            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=None)  # fmt: skip
+        client = Client(scheduler or cluster)
+        try:
+            futures = {
+                client.submit(run_case, json.dumps(c.config.model_dump(mode="json")),
+                              key=f"case-{c.digest}", pure=False): c
+                for c in todo
+            }  # fmt: skip
+            for future in as_completed(futures):
+                outcome = future.result()
+                _write_case(out_dir, futures[future], outcome)
+                failed += outcome["status"] != "ok"
+                done += 1
+                if progress is not None:
+                    progress(done, total)
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    return {"computed": len(todo), "skipped": total - len(todo), "failed": failed,
+            "seconds": time.perf_counter() - started}  # fmt: skip
+
+
+# ---- collecting ---------------------------------------------------------------------
+def collect(study: Study, out_dir: str | Path):  # noqa: ANN201
+    """One tidy table (pandas DataFrame), one row per case in study order."""
+    import pandas as pd
+
+    out_dir = Path(out_dir)
+    rows = []
+    for case in study.cases:
+        path = case_path(out_dir, case)
+        record = json.loads(path.read_text()) if path.exists() else {"status": "missing"}
+        row = {"case": case.index, **case.params, "seed": case.seed}
+        metrics = record.get("metrics", {})
+        for m in study.metrics:
+            row[m] = metrics.get(m, math.nan)
+        row["wall_time"] = record.get("wall_time", math.nan)
+        row["status"] = record.get("status", "missing")
+        row["error"] = record.get("error", "")
+        row["digest"] = case.digest
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def to_dataset(study: Study, table):  # noqa: ANN001, ANN201
+    """xarray Dataset of the metrics with the varied parameters as dimensions
+    (grid studies), or over a ``case`` dimension (lists of cases)."""
+    import xarray as xr
+
+    metrics = list(study.metrics) + ["wall_time"]
+    units = {m: ("m" if "deflection" in m else "N m" if "moment" in m else "N") for m in metrics}
+    units["wall_time"] = "s"
+    frame = table.copy()
+    if study.grid is not None:
+        index = [k for k in study.keys] + (["seed"] if table["seed"].notna().any() else [])
+        ds = frame.set_index(index)[metrics].to_xarray()
+    else:
+        ds = frame.set_index("case")[metrics + study.keys].to_xarray()
+    for m in metrics:
+        ds[m].attrs["units"] = units[m]
+    ds.attrs["study"] = study.name
+    ds.attrs["base_config_toml"] = study.base.to_toml()
+    return ds
+
+
+def write_outputs(study: Study, out_dir: str | Path) -> dict[str, Path]:
+    """Table (CSV, Parquet), Dataset (NetCDF), figures and report.md in ``out_dir``."""
+    from .results import atomic_write
+
+    out_dir = Path(out_dir)
+    table = collect(study, out_dir)
+    paths = {
+        "csv": atomic_write(out_dir / "results.csv", lambda p: table.to_csv(p, index=False)),
+        "parquet": atomic_write(out_dir / "results.parquet",
+                                lambda p: table.to_parquet(p, index=False)),  # fmt: skip
+    }
+    complete = table[table.status == "ok"]
+    if len(complete):
+        ds = to_dataset(study, complete)
+        paths["netcdf"] = atomic_write(out_dir / "results.nc", lambda p: ds.to_netcdf(p))
+    from .report import write_report
+
+    paths.update(write_report(study, table, out_dir))
+    return paths
