@@ -171,7 +171,8 @@ def sweep_command(
         write_outputs(study, out_dir)
         raise CliError(
             f"interrupted; finished cases are kept in {out_dir}/cases: run the same command "
-            "again to compute the rest", 130,
+            "again to compute the rest",
+            130,
         ) from None
     paths = write_outputs(study, out_dir)
     out.print(
@@ -272,3 +273,7 @@ def _fail(message: str, code: int) -> None:
         raise
     err.print(message, markup=False, highlight=False)
     sys.exit(code)
+
+
+if __name__ == "__main__":
+    main()

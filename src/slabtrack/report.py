@@ -154,7 +154,11 @@ def _statement_rows(table) -> list[str]:  # noqa: ANN001
                     f"{100 * (b / a - 1):+.1f} %)")  # fmt: skip
         elif not math.isnan(ours):
             gap = ours - paper
-            note = "agrees" if abs(gap) <= max(0.2 * abs(paper), 0.1) else f"differs by {gap:+.2f} points"
+            note = (
+                "agrees"
+                if abs(gap) <= max(0.2 * abs(paper), 0.1)
+                else f"differs by {gap:+.2f} points"
+            )
         comparison = f"{n} {a * f:g} → {b * f:g} {unit}"
         lines.append(f"| {metric.removeprefix('max_').replace('_', ' ')} | {comparison} | "
                      f"{fixed_text} | {paper:+.2f} | {_fmt(ours)} | {note} |")  # fmt: skip
@@ -223,27 +227,29 @@ def _explanations(table) -> str:  # noqa: ANN001
     )
     winkler_k = 100 * ((110 / 25) ** -0.75 - 1)
     winkler_d = 100 * ((0.4 / 0.2) ** -0.75 - 1)
-    return "\n\n".join([
-        f"**Rail deflection against slab thickness and bearing stiffness.** slabtrack gives "
-        f"{rail_t:+.1f} % (d 0.2 → 0.4 m) and {rail_k:+.1f} % (k2 25 → 110 MN/m²), the paper "
-        f"-0.72 % and -1.3 %. Under a wheel the rail deflection is the slab deflection plus "
-        f"the pad compression, and the slab carries {100 * share:.0f} % of it here (d = 0.2 m, "
-        f"k2 = 50 MN/m², 11 t). A slab deflection change of {slab_t:+.1f} % or {slab_k:+.1f} % "
-        f"must then move the rail by about {share * slab_t:+.1f} % or {share * slab_k:+.1f} %; "
-        "the paper's fractions of a percent would need a slab carrying almost none of the "
-        "rail deflection, which Table 2's pad and bearing stiffnesses do not give.",
-        f"**Slab deflection against bearing stiffness.** slabtrack {slab_k:+.1f} %, paper "
-        f"-30 % (25 → 110 MN/m²). A slab on a Winkler foundation deflects in proportion to "
-        f"k2^(-3/4) (Hetényi), {winkler_k:+.1f} % for this step: ours is close to that law, the "
-        "paper's value does not.",
-        f"**Slab deflection against thickness.** slabtrack {slab_t:+.1f} %, paper -25.7 % "
-        f"(0.2 → 0.4 m): both less than the {winkler_d:+.1f} % of a lone slab on bearings "
-        "(deflection ∝ EI^(-1/4) ∝ d^(-3/4)), because rail and pads spread the wheel load too.",
-        f"**Axle load.** The track is linear and the Hertz springs are stiff, so deflections "
-        f"grow almost in proportion to the load: {axle:+.1f} % from 11 to 20 t against "
-        "+81.8 % for exact proportionality. The paper's +34 % and +41.5 % for 10 → 14.5 t and "
-        "10 → 20 t cannot come from a linear track (MODEL.md 9).",
-    ])
+    return "\n\n".join(
+        [
+            f"**Rail deflection against slab thickness and bearing stiffness.** slabtrack gives "
+            f"{rail_t:+.1f} % (d 0.2 → 0.4 m) and {rail_k:+.1f} % (k2 25 → 110 MN/m²), the paper "
+            f"-0.72 % and -1.3 %. Under a wheel the rail deflection is the slab deflection plus "
+            f"the pad compression, and the slab carries {100 * share:.0f} % of it here (d = 0.2 m, "
+            f"k2 = 50 MN/m², 11 t). A slab deflection change of {slab_t:+.1f} % or {slab_k:+.1f} % "
+            f"must then move the rail by about {share * slab_t:+.1f} % or {share * slab_k:+.1f} %; "
+            "the paper's fractions of a percent would need a slab carrying almost none of the "
+            "rail deflection, which Table 2's pad and bearing stiffnesses do not give.",
+            f"**Slab deflection against bearing stiffness.** slabtrack {slab_k:+.1f} %, paper "
+            f"-30 % (25 → 110 MN/m²). A slab on a Winkler foundation deflects in proportion to "
+            f"k2^(-3/4) (Hetényi), {winkler_k:+.1f} % for this step: ours is close to that law, the "
+            "paper's value does not.",
+            f"**Slab deflection against thickness.** slabtrack {slab_t:+.1f} %, paper -25.7 % "
+            f"(0.2 → 0.4 m): both less than the {winkler_d:+.1f} % of a lone slab on bearings "
+            "(deflection ∝ EI^(-1/4) ∝ d^(-3/4)), because rail and pads spread the wheel load too.",
+            f"**Axle load.** The track is linear and the Hertz springs are stiff, so deflections "
+            f"grow almost in proportion to the load: {axle:+.1f} % from 11 to 20 t against "
+            "+81.8 % for exact proportionality. The paper's +34 % and +41.5 % for 10 → 14.5 t and "
+            "10 → 20 t cannot come from a linear track (MODEL.md 9).",
+        ]
+    )
 
 
 def _markdown_table(table, study) -> str:  # noqa: ANN001

@@ -111,7 +111,9 @@ def build_study(spec: dict | None = None, *, base_dir: Path | None = None) -> St
     metrics = tuple(spec.get("metrics", METRICS))
     bad = [m for m in metrics if m not in METRICS]
     if bad:
-        raise ConfigError([("study.metrics", bad, f"unknown metric (known: {', '.join(METRICS)})")])
+        raise ConfigError(
+            [("study.metrics", bad, f"unknown metric (known: {', '.join(METRICS)})")]
+        )
     seeds = spec.get("seeds", 0)
     if not isinstance(seeds, int) or seeds < 0:
         raise ConfigError([("study.seeds", seeds, "must be a whole number >= 0")])
@@ -158,7 +160,9 @@ def load_study(path: str | Path | None) -> Study:
     try:
         data = tomllib.loads(path.read_text())
     except OSError as exc:
-        raise ConfigError([("study file", str(path), f"cannot be read ({exc.strerror})")]) from None
+        raise ConfigError(
+            [("study file", str(path), f"cannot be read ({exc.strerror})")]
+        ) from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError([("study file", str(path), f"is not valid TOML: {exc}")]) from None
     if "study" not in data or set(data) != {"study"}:
@@ -336,8 +340,9 @@ def write_outputs(study: Study, out_dir: str | Path) -> dict[str, Path]:
     table = collect(study, out_dir)
     paths = {
         "csv": atomic_write(out_dir / "results.csv", lambda p: table.to_csv(p, index=False)),
-        "parquet": atomic_write(out_dir / "results.parquet",
-                                lambda p: table.to_parquet(p, index=False)),  # fmt: skip
+        "parquet": atomic_write(
+            out_dir / "results.parquet", lambda p: table.to_parquet(p, index=False)
+        ),  # fmt: skip
     }
     complete = table[table.status == "ok"]
     if len(complete):

@@ -1,0 +1,157 @@
+"""Parameter studies on a real dask.distributed LocalCluster (issue 4)."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from slabtrack import studies
+from slabtrack.config import ConfigError
+
+STUDY = """
+[study]
+name = "small"
+preset = "paper"
+[study.set]
+"track.length" = 40.0
+"vehicle.start_position" = 2.0
+"solver.duration" = 0.05
+[study.grid]
+"slab.thickness" = [0.2, 0.4]
+"bearings.stiffness" = ["25 MN/m^2", "110 MN/m^2"]
+"vehicle.axle_load" = ["11 t", "20 t"]
+"""
+
+
+def _write(tmp_path, text=STUDY, name="study.toml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def _table(out):
+    return pd.read_csv(out / "results.csv").drop(columns=["wall_time"])
+
+
+def test_default_study_is_the_papers_table3():
+    """MODEL.md 7.3: 3 thicknesses x 4 bearing stiffnesses x 3 axle loads."""
+    study = studies.load_study(None)
+    assert len(study.cases) == 36
+    assert study.grid["bearings.stiffness"] == [25e6, 50e6, 70e6, 110e6]
+    assert len({c.digest for c in study.cases}) == 36
+
+
+def test_study_file_errors_name_the_key(tmp_path):
+    with pytest.raises(ConfigError, match="study.gird"):
+        studies.load_study(_write(tmp_path, "[study]\ngird = {}\n"))
+    bad = STUDY.replace('"slab.thickness" = [0.2, 0.4]', '"slab.thicknes" = [0.2]')
+    with pytest.raises(ConfigError, match="did you mean 'thickness'"):
+        studies.load_study(_write(tmp_path, bad))
+    with pytest.raises(ConfigError, match="random irregularity"):
+        studies.load_study(_write(tmp_path, STUDY.replace('name = "small"', "seeds = 3")))
+
+
+def test_sweep_on_localcluster_writes_table_dataset_figures_and_report(tmp_path):
+    """8 cases, 2 worker processes; every case recorded with its digest; the
+    physical trends hold (thicker slab: slab deflection falls; heavier axle:
+    rail deflection rises)."""
+    study = studies.load_study(_write(tmp_path))
+    out = tmp_path / "out"
+    summary = studies.run_study(study, out, workers=2)
+    assert summary["computed"] == 8 and summary["failed"] == 0
+    paths = studies.write_outputs(study, out)
+    table = pd.read_parquet(paths["parquet"])
+    assert len(table) == 8 and (table.status == "ok").all()
+    assert sorted(p.name for p in (out / "cases").iterdir()) == sorted(
+        f"{c.digest}.json" for c in study.cases
+    )
+    import xarray as xr
+
+    ds = xr.open_dataset(paths["netcdf"])
+    assert ds.max_slab_deflection.dims == (
+        "slab.thickness",
+        "bearings.stiffness",
+        "vehicle.axle_load",
+    )
+    slab = ds.max_slab_deflection
+    assert (slab.sel({"slab.thickness": 0.4}) < slab.sel({"slab.thickness": 0.2})).all()
+    rail = ds.max_rail_deflection
+    assert (
+        rail.sel({"vehicle.axle_load": 20000.0}) > rail.sel({"vehicle.axle_load": 11000.0})
+    ).all()
+    assert "fig_slab_moment.png" in paths
+    # a second run computes nothing and gives the same table
+    again = studies.run_study(study, out, workers=1)
+    assert again["computed"] == 0 and again["skipped"] == 8
+
+
+def test_failed_case_is_recorded_and_the_others_go_on(tmp_path):
+    text = (
+        STUDY.split("[study.grid]")[0]
+        + """
+"irregularity.type" = "harmonic"
+"irregularity.amplitude" = 1e-4
+"irregularity.wavelength" = 1.0
+[[study.cases]]
+"solver.max_iterations" = 1
+[[study.cases]]
+"solver.max_iterations" = 50
+"""
+    )
+    study = studies.load_study(_write(tmp_path, text))
+    out = tmp_path / "out"
+    summary = studies.run_study(study, out, workers=2)
+    assert summary["failed"] == 1
+    table = studies.collect(study, out)
+    assert list(table.status) == ["failed", "ok"]
+    assert "did not converge" in table.error[0]
+
+
+def test_killed_sweep_resumes_to_the_same_table(tmp_path):
+    """Kill -9 the CLI (and its workers) once some cases are written; the re-run
+    computes only the rest, and the table equals an uninterrupted run's
+    (all columns but wall_time)."""
+    study_file = _write(tmp_path)
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    cmd = [sys.executable, "-m", "slabtrack.cli", "sweep", str(study_file), "-w", "2", "-q"]
+    killed = tmp_path / "killed"
+    proc = subprocess.Popen(
+        [*cmd, "--out", str(killed)],
+        env=env,
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    cases = killed / "cases"
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        if cases.exists() and len(list(cases.glob("*.json"))) >= 3:
+            break
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    n_before = len(list(cases.glob("*.json")))
+    assert 3 <= n_before < 8, n_before
+    for record in cases.glob("*.json"):
+        json.loads(record.read_text())  # every record on disk is complete (atomic)
+    subprocess.run([*cmd, "--out", str(killed)], env=env, check=True,
+                   stdout=subprocess.DEVNULL)  # fmt: skip
+    assert len(list(cases.glob("*.json"))) == 8
+    full = tmp_path / "full"
+    subprocess.run([*cmd, "--out", str(full)], env=env, check=True, stdout=subprocess.DEVNULL)
+    pd.testing.assert_frame_equal(_table(killed), _table(full))
+
+
+def test_completed_records_survive(tmp_path):
+    """Records are never partial: the writer goes through a temporary file."""
+    study = studies.load_study(_write(tmp_path))
+    out = tmp_path / "out"
+    studies.run_study(study, out, workers=1)
+    leftovers = [p for p in Path(out / "cases").iterdir() if p.suffix != ".json"]
+    assert leftovers == []
