@@ -232,18 +232,20 @@ def _explanations(table) -> str:  # noqa: ANN001
             f"**Rail deflection against slab thickness and bearing stiffness.** slabtrack gives "
             f"{rail_t:+.1f} % (d 0.2 → 0.4 m) and {rail_k:+.1f} % (k2 25 → 110 MN/m²), the paper "
             f"-0.72 % and -1.3 %. Under a wheel the rail deflection is the slab deflection plus "
-            f"the pad compression, and the slab carries {100 * share:.0f} % of it here (d = 0.2 m, "
-            f"k2 = 50 MN/m², 11 t). A slab deflection change of {slab_t:+.1f} % or {slab_k:+.1f} % "
-            f"must then move the rail by about {share * slab_t:+.1f} % or {share * slab_k:+.1f} %; "
+            f"the pad compression, and the slab carries {100 * share:.0f} % of it here "
+            f"(d = 0.2 m, k2 = 50 MN/m², 11 t). A slab deflection change of {slab_t:+.1f} % "
+            f"or {slab_k:+.1f} % must then move the rail by about {share * slab_t:+.1f} % or "
+            f"{share * slab_k:+.1f} %; "
             "the paper's fractions of a percent would need a slab carrying almost none of the "
             "rail deflection, which Table 2's pad and bearing stiffnesses do not give.",
             f"**Slab deflection against bearing stiffness.** slabtrack {slab_k:+.1f} %, paper "
             f"-30 % (25 → 110 MN/m²). A slab on a Winkler foundation deflects in proportion to "
-            f"k2^(-3/4) (Hetényi), {winkler_k:+.1f} % for this step: ours is close to that law, the "
-            "paper's value does not.",
+            f"k2^(-3/4) (Hetényi), {winkler_k:+.1f} % for this step: ours is close to that "
+            "law, the paper's value is not.",
             f"**Slab deflection against thickness.** slabtrack {slab_t:+.1f} %, paper -25.7 % "
             f"(0.2 → 0.4 m): both less than the {winkler_d:+.1f} % of a lone slab on bearings "
-            "(deflection ∝ EI^(-1/4) ∝ d^(-3/4)), because rail and pads spread the wheel load too.",
+            "(deflection ∝ EI^(-1/4) ∝ d^(-3/4)), because rail and pads spread the wheel load "
+            "too.",
             f"**Axle load.** The track is linear and the Hertz springs are stiff, so deflections "
             f"grow almost in proportion to the load: {axle:+.1f} % from 11 to 20 t against "
             "+81.8 % for exact proportionality. The paper's +34 % and +41.5 % for 10 → 14.5 t and "

@@ -118,8 +118,9 @@ def build_study(spec: dict | None = None, *, base_dir: Path | None = None) -> St
     if not isinstance(seeds, int) or seeds < 0:
         raise ConfigError([("study.seeds", seeds, "must be a whole number >= 0")])
     if seeds and base.irregularity.type not in ("fra", "german"):
-        raise ConfigError([("study.seeds", seeds, "needs a random irregularity (irregularity."
-                            f"type fra or german), the base has {base.irregularity.type!r}")])  # fmt: skip
+        problem = (f"needs a random irregularity (irregularity.type fra or german), the base "
+                   f"has {base.irregularity.type!r}")  # fmt: skip
+        raise ConfigError([("study.seeds", seeds, problem)])
     grid = spec.get("grid")
     if grid is not None:
         if not isinstance(grid, dict) or not grid:
@@ -314,8 +315,6 @@ def collect(study: Study, out_dir: str | Path):  # noqa: ANN201
 def to_dataset(study: Study, table):  # noqa: ANN001, ANN201
     """xarray Dataset of the metrics with the varied parameters as dimensions
     (grid studies), or over a ``case`` dimension (lists of cases)."""
-    import xarray as xr
-
     metrics = list(study.metrics) + ["wall_time"]
     units = {m: ("m" if "deflection" in m else "N m" if "moment" in m else "N") for m in metrics}
     units["wall_time"] = "s"
