@@ -287,8 +287,15 @@ def run_opensees(
         run (model build, load series, static and transient solves, reading
         the results).
     """
+    t, w, wall, _ = _solve_opensees(cfg, system, mode)
+    return t, w, wall
+
+
+def _solve_opensees(cfg, system: str, mode: str):  # noqa: ANN001, ANN202
+    """:func:`run_opensees`, also returning the CPU time of this process [s]."""
     ops = _import_opensees()
     started = time.perf_counter()
+    cpu_started = time.process_time()
     dt, n_steps = cfg.solver.time_step, _steps(cfg)
     sensor = cfg.sensors[0]
     node = round(sensor / cfg.track.element_length)
@@ -322,9 +329,10 @@ def run_opensees(
     if len(history) != n_steps:
         raise RuntimeError(f"OpenSees recorded {len(history)} of {n_steps} steps")
     ops.wipe()
-    wall = time.perf_counter() - started
     w = -np.concatenate([[v0], history])  # OpenSees v is up; slabtrack w is down
-    return np.arange(n_steps + 1) * dt, w, wall
+    wall = time.perf_counter() - started
+    cpu = time.process_time() - cpu_started
+    return np.arange(n_steps + 1) * dt, w, wall, cpu
 
 
 def opensees_matrices(cfg) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:  # noqa: ANN001
@@ -371,24 +379,24 @@ def opensees_matrices(cfg) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarr
 # slabtrack side and the comparison
 
 
-def run_slabtrack(cfg, repeats: int = 1) -> tuple[np.ndarray, np.ndarray, float, float]:  # noqa: ANN001
-    """``(time, rail deflection at the first sensor, simulate() wall s, solver_time s)``.
+def run_slabtrack(cfg, repeats: int = 1):  # noqa: ANN001, ANN201
+    """``(time, rail deflection at the first sensor, simulate() wall s, solver_time s, cpu s)``.
 
     One warm-up call first (numba compilation excluded); the best of
-    ``repeats`` timed calls is reported.
+    ``repeats`` timed calls is reported (cpu: the process CPU time of that call).
     """
     slabtrack.simulate(cfg)
-    best = (np.inf, np.inf)
+    best = (np.inf, np.inf, np.inf)
     for _ in range(repeats):
-        started = time.perf_counter()
+        started, cpu_started = time.perf_counter(), time.process_time()
         res = slabtrack.simulate(cfg)
-        wall = time.perf_counter() - started
-        best = min(best, (wall, float(res.dataset.attrs["solver_time"])))
+        wall, cpu = time.perf_counter() - started, time.process_time() - cpu_started
+        best = min(best, (wall, float(res.dataset.attrs["solver_time"]), cpu))
     ds = res.dataset
     if ds.attrs["status"] != "complete":
         raise RuntimeError(f"slabtrack run {ds.attrs['status']}: {ds.attrs['message']}")
     w = np.asarray(ds.rail_deflection.isel(sensor=0).values, dtype=float)
-    return np.asarray(ds.time.values, dtype=float), w, best[0], best[1]
+    return np.asarray(ds.time.values, dtype=float), w, best[0], best[1], best[2]
 
 
 def compare(w_a: np.ndarray, w_b: np.ndarray) -> float:
@@ -423,47 +431,60 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--modes", default="recorder,loop", help="OpenSees run modes to time")
     args = parser.parse_args(argv)
     cfg = slabtrack_config(args.length, args.speed, args.dt, args.element_length)
-    print("load average at start: %.2f %.2f %.2f" % os.getloadavg())
+    print("load average at start: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
     print(
         f"track {cfg.track.length:g} m, l = {cfg.track.element_length:g} m, "
         f"{4 * (cfg.track.n_elements + 1)} DOFs, v = {cfg.vehicle.speed:g} m/s, "
         f"dt = {cfg.solver.time_step:g} s, {_steps(cfg)} steps"
     )
     small = slabtrack_config(10.0, args.speed, args.dt, args.element_length)
-    print(f"M, C, K of slabtrack vs OpenSees (10 m track): max rel diff {_matrix_check(small):.2e}")
+    print(
+        f"M, C, K of slabtrack vs OpenSees (10 m track): max rel diff {_matrix_check(small):.2e}"
+    )
 
-    t_s, w_s, wall_s, solver_s = run_slabtrack(cfg, args.repeats)
-    print(f"slabtrack: simulate() {wall_s:.3f} s wall, solver_time {solver_s:.3f} s")
+    t_s, w_s, wall_s, solver_s, cpu_s = run_slabtrack(cfg, args.repeats)
+    print(
+        f"slabtrack: simulate() {wall_s:.3f} s wall ({cpu_s:.3f} s CPU), "
+        f"solver_time {solver_s:.3f} s"
+    )
     results = {}
     for mode in args.modes.split(","):
         for system in args.systems.split(","):
             try:
-                runs = [run_opensees(cfg, system, mode) for _ in range(args.repeats)]
+                runs = [_solve_opensees(cfg, system, mode) for _ in range(args.repeats)]
             except Exception as exc:  # noqa: BLE001 - a missing solver is reported, not fatal
                 print(f"OpenSees {mode:8s} {system:11s}: failed ({exc})")
                 continue
-            t_o, w_o, _ = runs[0]
-            wall = min(r[2] for r in runs)
+            t_o, w_o = runs[0][:2]
+            wall, cpu = min((r[2], r[3]) for r in runs)
             if len(t_o) != len(t_s) or np.max(np.abs(t_o - t_s)) > 1e-9 * args.dt:
                 raise RuntimeError("time grids differ")
             diff = compare(w_s, w_o)
-            results[(mode, system)] = (wall, diff)
+            results[(mode, system)] = (wall, diff, cpu)
             print(
-                f"OpenSees {mode:8s} {system:11s}: {wall:.3f} s wall, "
+                f"OpenSees {mode:8s} {system:11s}: {wall:.3f} s wall ({cpu:.3f} s CPU), "
                 f"ratio to slabtrack simulate() {wall / wall_s:6.1f}, "
                 f"max|diff|/max|w| = {diff:.2e}"
             )
     if results:
-        (mode, system), (wall, diff) = min(results.items(), key=lambda kv: kv[1][0])
+        # slabtrack timed again after OpenSees (the machine's load may have changed)
+        _, _, wall2, solver2, cpu2 = run_slabtrack(cfg, args.repeats)
         print(
-            f"fastest OpenSees: {mode} {system} {wall:.3f} s vs slabtrack {wall_s:.3f} s "
-            f"(solver {solver_s:.3f} s): OpenSees / slabtrack = {wall / wall_s:.1f} "
-            f"(/ solver_time {wall / solver_s:.1f}); "
-            f"max rail deflection {np.max(np.abs(w_s)) * 1e3:.6f} mm, rel diff {diff:.2e}"
+            f"slabtrack again: simulate() {wall2:.3f} s wall ({cpu2:.3f} s CPU), "
+            f"solver_time {solver2:.3f} s"
         )
-        worst = max(d for _, d in results.values())
+        wall_s, solver_s, cpu_s = min(wall_s, wall2), min(solver_s, solver2), min(cpu_s, cpu2)
+        (mode, system), (wall, diff, cpu) = min(results.items(), key=lambda kv: kv[1][0])
+        print(
+            f"fastest OpenSees: {mode} {system} {wall:.3f} s wall ({cpu:.3f} s CPU) vs "
+            f"slabtrack simulate() {wall_s:.3f} s ({cpu_s:.3f} s CPU), solver_time "
+            f"{solver_s:.3f} s: OpenSees / slabtrack = {wall / wall_s:.1f} wall, "
+            f"{cpu / cpu_s:.1f} CPU, {wall / solver_s:.1f} vs solver_time"
+        )
+        print(f"max rail deflection {np.max(np.abs(w_s)) * 1e3:.6f} mm, rel diff {diff:.2e}")
+        worst = max(r[1] for r in results.values())
         print("histories agree to 1e-6 relative" if worst <= 1e-6 else "DISAGREE beyond 1e-6")
-    print("load average at end: %.2f %.2f %.2f" % os.getloadavg())
+    print("load average at end: {:.2f} {:.2f} {:.2f}".format(*os.getloadavg()))
     return 0
 
 

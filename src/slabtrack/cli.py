@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import sys
 import time
+import warnings
 from pathlib import Path
 from typing import Annotated
 
@@ -81,8 +82,14 @@ def run_command(
     _check_output(plot, force)
     from .simulate import simulate
 
-    result = _simulate_with_progress(simulate, cfg, quiet)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = _simulate_with_progress(simulate, cfg, quiet)
+    for w in caught:
+        err.print(f"warning: {w.message}", markup=False, highlight=False)
     _print_summary(result)
+    if out_file is None and not result.success:
+        out_file = Path(f"slabtrack-{result.status}-{cfg.digest()[:8]}.nc")
     if out_file is not None:
         result.to_netcdf(out_file)
         out.print(f"results written to {out_file}")
@@ -92,9 +99,12 @@ def run_command(
         atomic_write(plot, result.plot)
         out.print(f"figure written to {plot}")
     if not result.success:
-        saved = f"; the {result.dataset.attrs['steps_done']} steps computed are kept"
-        hint = saved + (f" in {out_file}" if out_file else " (use --out FILE.nc to save them)")
-        raise CliError(f"run {result.status}: {result.message}{hint}", FAILED)
+        done = result.dataset.attrs["steps_done"]
+        raise CliError(
+            f"run {result.status}: {result.message}; the {done} steps computed are saved in "
+            f"{out_file} (attribute status = {result.status!r})",
+            130 if result.status == "interrupted" else FAILED,
+        )
 
 
 def _simulate_with_progress(simulate, cfg, quiet: bool):  # noqa: ANN001, ANN202

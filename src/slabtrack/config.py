@@ -310,6 +310,9 @@ class SolverConfig(_Section):
         1e-12, gt=0, lt=1e-3, description="Newton tolerance on the Hertz compression (relative)"
     )
     max_iterations: int = Field(50, ge=1, le=1000, description="Newton iterations per step")
+    displacement_limit: Length = Field(
+        1.0, gt=0, description="a displacement beyond this [m] stops the run as diverged"
+    )
     backend: Literal["numba", "python"] = Field(
         "numba", description="numba: compiled step loop; python: the same loop, interpreted"
     )
@@ -498,8 +501,26 @@ def _consistency_problems(cfg: SimulationConfig) -> list[tuple[str, Any, str]]:
                 f"must be below irregularity.wavelength_max = {irr.wavelength_max} m",
             )
         )
-    if irr.type == "csv" and not irr.file:
-        p.append(("irregularity.file", irr.file, "give the path of the CSV profile"))
+    if irr.type == "csv":
+        p += _csv_problems(irr.file, veh.start_position, end)
+    for layer in ("pads", "bearings"):
+        section = getattr(cfg, layer)
+        if section.layout == "discrete" and section.offset > trk.length:
+            p.append(
+                (
+                    f"{layer}.offset",
+                    section.offset,
+                    f"the first discrete support must lie on the track, 0 .. {trk.length} m",
+                )
+            )
+        if section.layout == "discrete" and section.spacing > trk.length:
+            p.append(
+                (
+                    f"{layer}.spacing",
+                    section.spacing,
+                    f"must not exceed the track length {trk.length} m",
+                )
+            )
     if cfg.output.sample_interval and cfg.output.sample_interval < cfg.solver.time_step * (
         1 - 1e-9
     ):
@@ -511,6 +532,25 @@ def _consistency_problems(cfg: SimulationConfig) -> list[tuple[str, Any, str]]:
             )
         )
     return p
+
+
+def _csv_problems(file: str, rear: float, front_end: float) -> list[tuple[str, Any, str]]:
+    """A CSV profile must exist, parse, and cover every wheel position of the run."""
+    if not file:
+        return [("irregularity.file", file, "give the path of the CSV profile")]
+    from .irregularity import read_profile_csv
+
+    try:
+        x, _ = read_profile_csv(file)
+    except ValueError as exc:
+        return [("irregularity.file", file, str(exc))]
+    if x[0] > rear or x[-1] < front_end:
+        return [(
+            "irregularity.file", file,
+            f"the profile covers x = {x[0]:g} .. {x[-1]:g} m but the wheels run over "
+            f"{rear:g} .. {front_end:g} m: it is too short for the run",
+        )]  # fmt: skip
+    return []
 
 
 # ---- loading ------------------------------------------------------------
@@ -633,6 +673,9 @@ def load_config(
             file_data = tomllib.loads(text)
         except tomllib.TOMLDecodeError as exc:
             raise ConfigError([("config file", str(path), f"is not valid TOML: {exc}")]) from None
+        csv = file_data.get("irregularity", {}).get("file")
+        if isinstance(csv, str) and csv and not Path(csv).is_absolute():
+            file_data["irregularity"]["file"] = str(path.parent / csv)
         data = _deep_merge(data, file_data)
     for key, value in (overrides or {}).items():
         _set_dotted(data, key, value)

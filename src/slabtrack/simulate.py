@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
+from .checks import PhysicsWarning, physics_warnings
 from .config import SimulationConfig, load_config
 from .results import Result, result_from_raw
 from .solver.driver import run
@@ -33,4 +35,6 @@ def simulate(
     """
     if not isinstance(config, SimulationConfig):
         config = load_config(config)
+    for message in physics_warnings(config):
+        warnings.warn(message, PhysicsWarning, stacklevel=2)
     return result_from_raw(run(config, progress=progress))

@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
 from . import analytic
+from .checks import PhysicsWarning
 from .config import G, SimulationConfig, load_config
 
 TABLE1_SPEEDS = (0.0, 50.0, 100.0, 150.0, 200.0, 250.0, 300.0, 350.0, 385.0, 400.0, 450.0)
@@ -145,7 +147,9 @@ def fe_maxima(cfg: SimulationConfig) -> tuple[dict, int, float]:
     from .simulate import simulate
 
     started = time.perf_counter()
-    res = simulate(cfg)
+    with warnings.catch_warnings():  # long tracks near the critical speed are intended here
+        warnings.simplefilter("ignore", PhysicsWarning)
+        res = simulate(cfg)
     if not res.success:
         raise RuntimeError(f"validation run failed: {res.message}")
     m = res.metrics()

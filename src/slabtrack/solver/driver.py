@@ -20,7 +20,7 @@ from ..irregularity import make_profile
 from ..track import TrackModel, assemble_track
 from ..vehicle import VehicleModel, build_vehicle
 from .banded import bandwidth, cholesky_rows, to_rows
-from .kernel import NEWTON_FAILED, NOT_FINITE, OK, run_steps
+from .kernel import EXPLODED, NEWTON_FAILED, NOT_FINITE, OK, run_steps
 from .static import static_equilibrium
 
 CHUNK_STEPS = 4096
@@ -262,6 +262,7 @@ class Simulation:
             self.probe_idx, self.probe_w, self.found_k, self.found_c, self.every,
             self.out_probe, self.out_found, self.out_force, self.out_z, self.out_zdd,
             self.envelope, self.ext_probe, self.ext_force, self.ext_found, self.counters,
+            cfg.solver.displacement_limit,
         )  # fmt: skip
         self.solver_time += time.perf_counter() - started
         self.steps_done += steps
@@ -338,10 +339,15 @@ def _failure_message(code: int, done: int, dt: float, wheel_x0, speed, cfg) -> s
     if code == NEWTON_FAILED:
         what = (
             f"the wheel-rail contact Newton iteration did not converge in "
-            f"{cfg.solver.max_iterations} iterations"
+            f"{cfg.solver.max_iterations} iterations (raise solver.max_iterations)"
         )
     elif code == NOT_FINITE:
         what = "the response became infinite or NaN (the integration diverged)"
+    elif code == EXPLODED:
+        what = (
+            f"a displacement exceeded solver.displacement_limit = "
+            f"{cfg.solver.displacement_limit:g} m (the response is exploding)"
+        )
     else:  # pragma: no cover - defensive
         what = f"the solver stopped with code {code}"
     return (

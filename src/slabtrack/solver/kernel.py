@@ -29,7 +29,7 @@ from numba import njit
 
 from .banded import back_substitution, forward_substitution, symmetric_band_matvec2
 
-OK, NEWTON_FAILED, NOT_FINITE = 0, 1, 2
+OK, NEWTON_FAILED, NOT_FINITE, EXPLODED = 0, 1, 2, 3
 
 
 @njit(cache=True)
@@ -282,12 +282,13 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
     ext_force,
     ext_found,
     counters,
+    limit,
 ):  # noqa: ANN001, ANN201
     """Advance the coupled system ``n_steps`` steps from global step ``first_step``.
 
     Newmark constants ``nm = (a1, a2, a3, a4, a5, a6)``.  Arrays are updated in
     place; returns ``(status, steps_done, wheel)`` with status OK,
-    NEWTON_FAILED or NOT_FINITE (``wheel`` names the offending contact).
+    NEWTON_FAILED, NOT_FINITE or EXPLODED (a displacement beyond ``limit``).
     """
     a1, a2, a3, a4, a5, a6 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
     n = factor.shape[0]
@@ -439,6 +440,7 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
                     rhs[i] += fk * ys[k, i]
         back_substitution(factor, rhs, unew)  # unew <- du
         total = 0.0
+        biggest = 0.0
         for i in range(n):
             du = unew[i]
             anew = a1 * du - a3 * v[i] - a4 * a[i]
@@ -446,6 +448,7 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
             a[i] = anew
             u[i] += du
             total += abs(u[i])
+            biggest = max(biggest, abs(u[i]))
         for b in range(n_veh):
             o = 10 * b
             for i in range(10):
@@ -457,8 +460,11 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
                 zdd[o + i] = anew
                 z[o + i] += du
                 total += abs(z[o + i])
+                biggest = max(biggest, abs(z[o + i]))
         if not math.isfinite(total):
             return NOT_FINITE, local, 0
+        if biggest > limit:
+            return EXPLODED, local, 0
         done = step + 1
         record_state(
             u,

@@ -1,0 +1,216 @@
+"""Bad input gets a clear answer (issue 6): through the CLI entry point, each error
+exits with status 2, prints no traceback and names the offending key."""
+
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import slabtrack
+from slabtrack import cli
+from slabtrack.checks import PhysicsWarning, physics_warnings
+from slabtrack.config import ConfigError
+
+from .conftest import small_config
+
+SHORT = ["--set", "solver.duration=0.002"]
+
+
+def _csv(tmp_path, name, text):
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+def _bad_inputs(tmp_path):
+    unsorted = _csv(tmp_path, "unsorted.csv", "x,r\n0,0\n2,0\n1,0\n")
+    short = _csv(tmp_path, "short.csv", "0,0\n10,0\n")
+    garbage = _csv(tmp_path, "garbage.csv", "x,r\n0,zero\n1,one\n")
+    bad_toml = _csv(tmp_path, "bad.toml", "[track\nlength = 5\n")
+    csv = ["--set", 'irregularity.type="csv"']
+    return [
+        (["--set", "vehicle.sped=3"], "vehicle.sped"),
+        (["--set", "trak.length=50"], "trak"),
+        (["--set", "bearings.stiffness='50 MN'"], "bearings.stiffness"),
+        (["--set", "vehicle.speed='80 km'"], "vehicle.speed"),
+        (["--set", "vehicle.axle_load='11 kN'"], "vehicle.axle_load"),
+        (["--set", "rail.mass=-60"], "rail.mass"),
+        (["--set", "rail.mass=0"], "rail.mass"),
+        (["--set", "rail.bending_stiffness=0"], "rail.bending_stiffness"),
+        (["--set", "pads.stiffness=-1"], "pads.stiffness"),
+        (["--set", "pads.damping=-5"], "pads.damping"),
+        (["--set", "bearings.damping=-1"], "bearings.damping"),
+        (["--set", "slab.thickness=0"], "slab.thickness"),
+        (["--set", "slab.thickness=nan"], "slab.thickness"),
+        (["--set", "track.length=inf"], "track.length"),
+        (["--set", "track.length=50.3"], "track.length"),
+        (["--set", "track.element_length=0"], "track.element_length"),
+        (["--set", "track.element_length=-0.5"], "track.element_length"),
+        (["--set", 'track.ends="hinged"'], "track.ends"),
+        (["--set", "solver.time_step=0"], "solver.time_step"),
+        (["--set", "solver.time_step=-1e-4"], "solver.time_step"),
+        (["--set", "solver.time_step='1 m'"], "solver.time_step"),
+        (["--set", "output.sensors=[60.0]"], "output.sensors[0]"),
+        (["--set", "output.sensors=[25.0, -1.0]"], "output.sensors[1]"),
+        (["--set", "output.sensors=3"], "output.sensors"),
+        (["--set", "vehicle.start_position=40.0"], "vehicle.start_position"),
+        (["--set", "vehicle.count=2"], "vehicle.spacing"),
+        (["--set", "vehicle.count=0"], "vehicle.count"),
+        (["--set", "vehicle.end_position=60"], "vehicle.end_position"),
+        (["--set", 'vehicle.model="tgv"'], "vehicle.model"),
+        (["--set", "vehicle.speed=-10"], "vehicle.speed"),
+        (["--set", "vehicle.axle_load=1000"], "vehicle.axle_load"),
+        (["--set", 'irregularity.type="wavy"'], "irregularity.type"),
+        (["--set", "irregularity.track_class=7"], "irregularity.track_class"),
+        (["--set", "irregularity.track_class=0"], "irregularity.track_class"),
+        (
+            ["--set", 'irregularity.type="fra"', "--set", "irregularity.wavelength_min=100"],
+            "irregularity.wavelength_min",
+        ),
+        (["--set", 'irregularity.level="medium"'], "irregularity.level"),
+        ([*csv, "--set", f'irregularity.file="{tmp_path / "missing.csv"}"'], "irregularity.file"),
+        ([*csv, "--set", f'irregularity.file="{unsorted}"'], "irregularity.file"),
+        ([*csv, "--set", f'irregularity.file="{short}"'], "irregularity.file"),
+        ([*csv, "--set", f'irregularity.file="{garbage}"'], "irregularity.file"),
+        ([*csv], "irregularity.file"),
+        (["--preset", "papr"], "preset"),
+        ([str(tmp_path / "nothing.toml")], "config file"),
+        ([bad_toml], "config file"),
+        (["--set", "vehicle.speed"], "vehicle.speed"),
+        (["--set", 'solver.backend="gpu"'], "solver.backend"),
+        (["--set", "contact.wheels_per_axle=3"], "contact.wheels_per_axle"),
+        (["--set", "slab.segment_length=0.7"], "slab.segment_length"),
+        (["--set", "solver.beta=0.6"], "solver.beta"),
+        (["--set", "output.sample_interval=1e-6"], "output.sample_interval"),
+        (["--set", "solver.duration=-1"], "solver.duration"),
+        (["--set", "solver.duration=10"], "solver.duration"),
+        (["--set", 'vehicle.model="moving_load"', "--set", "vehicle.loads=[]"], "vehicle.loads"),
+        (
+            ["--set", 'vehicle.model="moving_load"', "--set", "vehicle.loads=[1.0, 2.0]"],
+            "vehicle.load_offsets",
+        ),
+        (["--set", 'pads.layout="discrete"', "--set", "pads.offset=80"], "pads.offset"),
+        (["--set", "track.length=true"], "track.length"),
+    ]
+
+
+def _run_cli(args, capsys, monkeypatch):
+    monkeypatch.setattr(sys, "argv", ["slabtrack", *args])
+    with pytest.raises(SystemExit) as exc:
+        cli.main()
+    captured = capsys.readouterr()
+    return exc.value.code, captured.out, captured.err
+
+
+def test_at_least_forty_distinct_bad_inputs(tmp_path, capsys, monkeypatch):
+    """Each: exit status 2, no traceback, the message names the offending key."""
+    cases = _bad_inputs(tmp_path)
+    assert len(cases) >= 40
+    failures = []
+    for args, key in cases:
+        code, out, err = _run_cli(["run", *SHORT, *args, "-q"], capsys, monkeypatch)
+        if code != 2 or "Traceback" in err + out or key not in err:
+            failures.append((args, key, code, err[-300:]))
+    assert not failures, failures
+
+
+def test_unknown_key_suggests_the_right_one(capsys, monkeypatch):
+    code, _, err = _run_cli(["run", "--set", "bearings.stifness=5e7"], capsys, monkeypatch)
+    assert code == 2 and "did you mean 'stiffness'" in err
+
+
+def test_existing_output_is_not_overwritten_without_force(tmp_path, capsys, monkeypatch):
+    target = tmp_path / "run.nc"
+    target.write_text("keep me")
+    code, _, err = _run_cli(["run", *SHORT, "--out", str(target), "-q"], capsys, monkeypatch)
+    assert code == 2 and "--force" in err and target.read_text() == "keep me"
+    code, _, _ = _run_cli(["run", *SHORT, "--out", str(target), "--force", "-q"], capsys,
+                          monkeypatch)  # fmt: skip
+    assert code == 0 and target.read_bytes()[:3] == b"\x89HD"
+
+
+def test_failed_run_exits_1_and_keeps_what_was_computed(tmp_path, capsys, monkeypatch):
+    """A run that diverges (contact Newton allowed one iteration) stops with a message
+    saying when, where and what to change; the partial result is saved."""
+    import xarray as xr
+
+    target = tmp_path / "partial.nc"
+    args = ["run", "--set", "solver.max_iterations=1", "--set", 'irregularity.type="harmonic"',
+            "--set", "irregularity.amplitude=1e-4", "--out", str(target), "-q"]  # fmt: skip
+    code, _, err = _run_cli(args, capsys, monkeypatch)
+    assert code == 1 and "Traceback" not in err
+    assert "did not converge" in err and "t = " in err and "x = " in err
+    assert "solver.max_iterations" in err
+    ds = xr.open_dataset(target)
+    assert ds.attrs["status"] == "failed" and ds.attrs["complete"] == 0
+
+
+def test_exploding_response_is_stopped(tmp_path):
+    """A displacement beyond solver.displacement_limit stops the run as diverged."""
+    res = slabtrack.simulate(small_config(**{"solver.displacement_limit": 1e-4}))
+    assert res.status == "failed" and "displacement_limit" in res.message
+
+
+def test_real_process_exit_status_and_no_traceback():
+    """The installed console script itself (a separate process)."""
+    proc = subprocess.run([sys.executable, "-m", "slabtrack.cli", "run", "--set",
+                           "rail.mass=-1"], capture_output=True, text=True)  # fmt: skip
+    assert proc.returncode == 2
+    assert "rail.mass" in proc.stderr and "Traceback" not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) <= 4
+
+
+def test_physics_guards():
+    """Speed near the critical speed, v dt over 1/10 element, dt coarse for the
+    contact, sensor never reached: each gives a warning naming what to change."""
+    cfg = slabtrack.load_config()
+    assert physics_warnings(cfg) == []
+    fast = cfg.with_updates({"vehicle.speed": 300.0, "track.length": 80.0})
+    assert any("critical speed" in w for w in physics_warnings(fast))
+    coarse = cfg.with_updates({"solver.time_step": 3e-3})
+    texts = " ".join(physics_warnings(coarse))
+    assert "1/10 of an element" in texts and "contact frequency" in texts
+    blind = cfg.with_updates({"output.sensors": [0.5]})
+    assert any("no axle passes" in w for w in physics_warnings(blind))
+    with pytest.warns(PhysicsWarning):
+        slabtrack.simulate(small_config(**{"output.sensors": [39.0]}))
+
+
+VALUES = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(-(10**6), 10**6),
+    st.sampled_from(["80 km/h", "11 t", "50 MN/m^2", "1 m", "abc", "", "-3 kg", "nan"]),
+    st.booleans(),
+    st.lists(st.floats(0, 50), max_size=2),
+)
+KEYS = st.sampled_from([
+    "vehicle.speed", "vehicle.axle_load", "bearings.stiffness", "pads.damping",
+    "slab.thickness", "rail.mass", "track.element_length", "solver.time_step",
+    "vehicle.start_position", "output.sensors", "irregularity.amplitude",
+    "contact.coefficient", "vehicle.count", "irregularity.seed",
+])  # fmt: skip
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(st.dictionaries(KEYS, VALUES, min_size=1, max_size=3))
+def test_property_load_then_run_is_finite_or_a_documented_error(updates):
+    """Loading either succeeds and a short run gives finite results, or raises
+    ConfigError; never another exception, never NaN in a complete result."""
+    base = {"track.length": 20.0, "vehicle.start_position": 0.5, "solver.duration": 0.002}
+    try:
+        cfg = slabtrack.load_config(preset="paper", overrides={**base, **updates})
+    except ConfigError as exc:
+        assert exc.problems and all(isinstance(p[0], str) for p in exc.problems)
+        return
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PhysicsWarning)
+        res = slabtrack.simulate(cfg)
+    if res.success:
+        for name in ("rail_deflection", "slab_moment", "foundation_force"):
+            assert np.all(np.isfinite(res.dataset[name].values)), name
+    else:
+        assert res.message
