@@ -34,6 +34,7 @@ import shutil
 import sys
 import tempfile
 import time
+import warnings
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import replace
 from pathlib import Path
@@ -47,6 +48,7 @@ import pandas as pd  # noqa: E402
 
 import slabtrack  # noqa: E402
 from slabtrack import analytic, validation  # noqa: E402
+from slabtrack.checks import PhysicsWarning  # noqa: E402
 
 DOCS = Path(__file__).resolve().parent
 WORKERS = 2
@@ -57,6 +59,11 @@ LABELS = {
     "rail_moment": "rail moment",
     "slab_moment": "slab moment",
 }
+
+DECAY = 1e-5
+"""Start-up decay of the convergence runs' setups (``choose_setup(decay=...)``; the Table 1
+runs use its default 1e-3): the load starts 1.67 times farther from the measuring point, so
+that the start-up transient is far below the mesh errors."""
 
 MESH_SPEEDS = (0.0, 150.0)
 """Load speeds of the mesh study [m/s]."""
@@ -73,6 +80,8 @@ TIME_DIVISIONS = (5, 10, 20, 40, 80)
 """Time steps dt = l / (n v) of the moving-load time-step study."""
 TIME_REFERENCE_DIVISION = 320
 """The reference run of the time-step study: dt = l / (320 v)."""
+HISTORY_INTERVAL = 1e-3
+"""Sampling interval of the time-step study's histories [s] (a multiple of every step)."""
 
 COUPLED_STEPS = (2.5e-5, 1.25e-5, 6.25e-6, 3.125e-6)
 """Time steps of the coupled-model study [s]."""
@@ -92,15 +101,34 @@ vehicle at 80 km/h over a 0.1 mm, 0.9 m harmonic irregularity for 0.03 s."""
 
 
 # ---- FE runs (executed in worker processes) --------------------------------------------------
-def moving_load_maxima(speed: float, element_length: float, time_step: float) -> dict:
-    """FE maxima per kN at the measuring point of the validation setup for ``speed``,
-    with the given element length and time step (everything else as in
-    :func:`slabtrack.validation.validate_speed`)."""
+def moving_load_run(
+    speed: float, element_length: float, time_step: float, histories: bool = False
+) -> dict:
+    """FE maxima per kN at the measuring point of the validation setup for ``speed``
+    (as :func:`slabtrack.validation.validate_speed`, with :data:`DECAY`), with the
+    given element length and time step; with ``histories`` also the four response
+    histories there, sampled every :data:`HISTORY_INTERVAL`."""
     base = slabtrack.load_config(preset="hussein-hunt-2006")
     beam = validation.double_beam(base)
-    setup = replace(validation.choose_setup(beam, speed, element_length), time_step=time_step)
-    fe, steps, seconds = validation.fe_maxima(validation.moving_load_config(base, setup))
-    return {"fe": fe, "steps": steps, "seconds": seconds, "track_length": setup.track_length}
+    setup = validation.choose_setup(beam, speed, element_length, decay=DECAY)
+    setup = replace(setup, time_step=time_step)
+    cfg = validation.moving_load_config(base, setup)
+    if histories:
+        cfg = cfg.with_updates({"output.sample_interval": HISTORY_INTERVAL})
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PhysicsWarning)  # the coarse steps are on purpose
+        res = slabtrack.simulate(cfg)
+    if not res.success:
+        raise RuntimeError(f"convergence run failed: {res.message}")
+    metrics = res.metrics()  # every-step maxima, as validation.fe_maxima (the load is 1 kN)
+    fe = {q: metrics[f"max_{q}"] for q in QUANTITIES}
+    steps = int(res.dataset.attrs["steps_done"])
+    out = {"fe": fe, "steps": steps, "track_length": setup.track_length}
+    if histories:
+        ds = res.dataset
+        out["time"] = ds.time.values
+        out.update({q: ds[q].values[:, 0] for q in QUANTITIES})
+    return out
 
 
 def coupled_history(time_step: float) -> np.ndarray:
@@ -115,12 +143,13 @@ def coupled_history(time_step: float) -> np.ndarray:
 def _task(job: tuple) -> tuple:
     kind, key, args = job
     started = time.perf_counter()
-    out = moving_load_maxima(*args) if kind == "moving" else coupled_history(*args)
+    out = moving_load_run(*args) if kind == "moving" else coupled_history(*args)
     return kind, key, out, time.perf_counter() - started
 
 
 def run_jobs(jobs: list[tuple], workers: int = WORKERS) -> dict:
-    """Run ``(kind, key, args)`` jobs in parallel; results by ``(kind, key)``."""
+    """Run ``(kind, key, args)`` jobs in parallel (in the order given, longest first);
+    results by ``(kind, key)``."""
     results = {}
     with ProcessPoolExecutor(max_workers=workers) as pool:
         futures = [pool.submit(_task, job) for job in jobs]
@@ -131,6 +160,30 @@ def run_jobs(jobs: list[tuple], workers: int = WORKERS) -> dict:
     return results
 
 
+def convergence_jobs() -> list[tuple]:
+    """All convergence runs, the longest first."""
+    dt_mesh = min(MESH_LENGTHS) / (MESH_STEPS_PER_FINEST_ELEMENT * max(MESH_SPEEDS))
+    le, v = TIME_ELEMENT, TIME_SPEED
+    jobs = [
+        (
+            "moving",
+            ("time", TIME_REFERENCE_DIVISION),
+            (v, le, le / (TIME_REFERENCE_DIVISION * v), True),
+        )
+    ]
+    jobs += [
+        ("moving", (speed, length), (speed, length, dt_mesh if speed else 1e-4))
+        for speed in sorted(MESH_SPEEDS, reverse=True)
+        for length in sorted(MESH_LENGTHS)
+    ]
+    jobs += [
+        ("moving", ("time", n), (v, le, le / (n * v), True))
+        for n in sorted(TIME_DIVISIONS, reverse=True)
+    ]
+    jobs += [("coupled", dt, (dt,)) for dt in (COUPLED_REFERENCE_STEP, *COUPLED_STEPS)]
+    return jobs
+
+
 # ---- analysis ---------------------------------------------------------------------------------
 def observed_rate(steps: np.ndarray, errors: np.ndarray) -> float:
     """Slope of the least-squares line through (log step, log |error|)."""
@@ -138,39 +191,58 @@ def observed_rate(steps: np.ndarray, errors: np.ndarray) -> float:
 
 
 def mesh_study(results: dict, beam: analytic.DoubleBeam) -> dict:
-    """Relative errors [-] of the FE maxima against the semi-analytic values, per speed."""
+    """Relative errors [-] of the FE maxima against the semi-analytic values, per speed;
+    rates fitted over all lengths and over the three coarsest."""
     out = {}
+    le = np.array(MESH_LENGTHS)
     for speed in MESH_SPEEDS:
         ref = analytic.max_response(beam, speed, load=1000.0)
         errors = {
-            q: np.array([results["moving", (speed, le)]["fe"][q] / ref[q] - 1
-                         for le in MESH_LENGTHS])
+            q: np.array([results["moving", (speed, x)]["fe"][q] / ref[q] - 1 for x in le])
             for q in QUANTITIES
-        }  # fmt: skip
+        }
         out[speed] = {
             "reference": {q: ref[q] for q in QUANTITIES},
             "errors": errors,
-            "rates": {q: observed_rate(np.array(MESH_LENGTHS), errors[q]) for q in QUANTITIES},
+            "rates": {q: observed_rate(le, errors[q]) for q in QUANTITIES},
+            "rates_coarse": {q: observed_rate(le[:3], errors[q][:3]) for q in QUANTITIES},
         }
     return out
 
 
 def time_study(results: dict, beam: analytic.DoubleBeam) -> dict:
-    """Relative errors [-] of the FE maxima against the reference-step run (time error
-    alone) and against the semi-analytic values (time and mesh error)."""
+    """Moving-load time-step study.
+
+    Relative errors [-] of the FE maxima against the reference-step run (time error
+    alone) and against the semi-analytic values (time and mesh error), and the
+    largest difference of each history from the reference run's, relative to the
+    reference history's peak.
+    """
     dts = np.array([TIME_ELEMENT / (n * TIME_SPEED) for n in TIME_DIVISIONS])
-    fine = results["moving", ("time", TIME_REFERENCE_DIVISION)]["fe"]
+    fine = results["moving", ("time", TIME_REFERENCE_DIVISION)]
     ref = analytic.max_response(beam, TIME_SPEED, load=1000.0)
-    runs = [results["moving", ("time", n)]["fe"] for n in TIME_DIVISIONS]
-    time_err = {q: np.array([r[q] / fine[q] - 1 for r in runs]) for q in QUANTITIES}
-    total_err = {q: np.array([r[q] / ref[q] - 1 for r in runs]) for q in QUANTITIES}
+    runs = [results["moving", ("time", n)] for n in TIME_DIVISIONS]
+    max_err = {q: np.array([r["fe"][q] / fine["fe"][q] - 1 for r in runs]) for q in QUANTITIES}
+    total_err = {q: np.array([r["fe"][q] / ref[q] - 1 for r in runs]) for q in QUANTITIES}
+    hist_err = {q: np.empty(len(runs)) for q in QUANTITIES}
+    for i, r in enumerate(runs):
+        n = min(len(r["time"]), len(fine["time"]))
+        if not np.allclose(r["time"][:n], fine["time"][:n], rtol=0, atol=1e-9):
+            raise RuntimeError("time-step study: the sample times do not coincide")
+        for q in QUANTITIES:
+            peak = np.abs(fine[q][:n]).max()
+            hist_err[q][i] = np.abs(r[q][:n] - fine[q][:n]).max() / peak
     return {
         "dt": dts,
         "reference_dt": TIME_ELEMENT / (TIME_REFERENCE_DIVISION * TIME_SPEED),
-        "time_errors": time_err,
+        "max_errors": max_err,
         "total_errors": total_err,
-        "mesh_error": {q: fine[q] / ref[q] - 1 for q in QUANTITIES},
-        "rates": {q: observed_rate(dts, time_err[q]) for q in QUANTITIES},
+        "history_errors": hist_err,
+        "mesh_error": {q: fine["fe"][q] / ref[q] - 1 for q in QUANTITIES},
+        "max_rates": {q: observed_rate(dts, max_err[q]) for q in QUANTITIES},
+        "history_rates": {q: observed_rate(dts, hist_err[q]) for q in QUANTITIES},
+        "history_rates_fine": {q: observed_rate(dts[-3:], hist_err[q][-3:]) for q in QUANTITIES},
+        "peak_positions": {q: ref[f"{q}_position"] for q in QUANTITIES},
     }
 
 
@@ -193,57 +265,100 @@ def coupled_study(results: dict) -> dict:
 
 # ---- figure ------------------------------------------------------------------------------------
 def _slope_line(ax, x: np.ndarray, y0: float, order: int, label: str) -> None:  # noqa: ANN001
-    """A reference line of slope ``order`` through (x[0], y0)."""
-    ax.plot(x, y0 * (x / x[0]) ** order, color="0.55", ls=":", lw=1.2)
-    ax.annotate(label, (x[-1], y0 * (x[-1] / x[0]) ** order), color="0.4", fontsize=8,
-                xytext=(3, -3), textcoords="offset points")  # fmt: skip
+    """A reference line of slope ``order`` through (x[0], y0), labelled at x[0]."""
+    ax.plot(x, y0 * (x / x[0]) ** order, color="0.5", ls=":", lw=1.3)
+    ax.annotate(
+        label,
+        (x[0], y0),
+        color="0.35",
+        fontsize=9,
+        xytext=(4, 0),
+        textcoords="offset points",
+        va="center",
+    )
 
 
 def plot_convergence(mesh: dict, timing: dict, coupled: dict, path: Path) -> None:
     """Three log-log panels: error against l, against dt (moving load), against dt
     (coupled model), with reference slopes."""
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4.6), constrained_layout=True)
+    from matplotlib.lines import Line2D
+    from matplotlib.ticker import NullFormatter
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5.0), constrained_layout=True)
     colors = dict(zip(QUANTITIES, ("C0", "C1", "C2", "C3"), strict=True))
+    quantity_handles = [
+        Line2D([], [], color=colors[q], marker="o", label=LABELS[q]) for q in QUANTITIES
+    ]
     le = np.array(MESH_LENGTHS)
 
     ax = axes[0]
     for speed, style in zip(MESH_SPEEDS, ("o-", "s--"), strict=True):
         for q in QUANTITIES:
-            ax.loglog(le, 100 * np.abs(mesh[speed]["errors"][q]), style, color=colors[q],
-                      ms=4, mfc="none" if speed else colors[q],
-                      label=f"{LABELS[q]}, v = {speed:g} m/s")  # fmt: skip
-    top = max(100 * np.abs(mesh[s]["errors"][q][0]) for s in MESH_SPEEDS for q in QUANTITIES)
-    low = min(100 * np.abs(mesh[s]["errors"]["rail_deflection"][0]) for s in MESH_SPEEDS)
-    _slope_line(ax, le, 1.5 * top, 2, "$l^2$")
-    _slope_line(ax, le, 0.5 * low, 4, "$l^4$")
+            ax.loglog(
+                le,
+                100 * np.abs(mesh[speed]["errors"][q]),
+                style,
+                color=colors[q],
+                ms=5,
+                mfc="none" if speed else colors[q],
+            )
+    moment_top = max(
+        100 * abs(mesh[s]["errors"][q][0])
+        for s in MESH_SPEEDS
+        for q in ("rail_moment", "slab_moment")
+    )
+    _slope_line(ax, le, 1.6 * moment_top, 2, "$l^2$")
+    _slope_line(ax, le, 0.4 * 100 * abs(mesh[0.0]["errors"]["slab_deflection"][0]), 4, "$l^4$")
+    ax.set_xticks(le, [f"{x:g}" for x in le])
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlim(le.min() / 1.3, le.max() * 1.6)
     ax.set_xlabel("element length l [m]")
-    ax.set_ylabel("|FE max / semi-analytic max - 1| [%]")
-    ax.set_title("mesh (moving 1 kN load, dt negligible)", fontsize=10)
-    ax.legend(fontsize=7, ncol=1, loc="lower right")
+    ax.set_ylabel("|FE max / semi-analytic max − 1| [%]")
+    ax.set_title("mesh: moving 1 kN load, small fixed dt", fontsize=10)
+    style_handles = [
+        Line2D([], [], color="k", marker="o", ls="-", label=f"v = {MESH_SPEEDS[0]:g} m/s"),
+        Line2D(
+            [], [], color="k", marker="s", ls="--", mfc="none", label=f"v = {MESH_SPEEDS[1]:g} m/s"
+        ),
+    ]
+    ax.legend(handles=quantity_handles + style_handles, fontsize=8, loc="lower right")
 
     ax = axes[1]
     dts = timing["dt"]
     for q in QUANTITIES:
-        ax.loglog(dts, 100 * np.abs(timing["time_errors"][q]), "o-", color=colors[q], ms=4,
-                  label=f"{LABELS[q]}: vs dt = {timing['reference_dt']:.2g} s")  # fmt: skip
-    ax.loglog(dts, 100 * np.abs(timing["total_errors"]["rail_deflection"]), "x--",
-              color=colors["rail_deflection"], label="rail deflection: vs semi-analytic")  # fmt: skip
-    top = max(100 * np.abs(timing["time_errors"][q][0]) for q in QUANTITIES)
-    _slope_line(ax, dts, 1.5 * top, 2, "$dt^2$")
+        ax.loglog(dts, 100 * timing["history_errors"][q], "o-", color=colors[q], ms=5)
+        ax.loglog(dts, 100 * np.abs(timing["max_errors"][q]), "x:", color=colors[q], ms=5, lw=0.8)
+    top = max(100 * timing["history_errors"][q][0] for q in QUANTITIES)
+    _slope_line(ax, dts, 1.6 * top, 2, "$dt^2$")
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlim(dts.min() / 1.3, dts.max() * 1.8)
     ax.set_xlabel("time step dt [s]")
-    ax.set_ylabel("|FE max / reference - 1| [%]")
-    ax.set_title(f"time step (moving load, v = {TIME_SPEED:g} m/s, l = {TIME_ELEMENT:g} m)",
-                 fontsize=10)  # fmt: skip
-    ax.legend(fontsize=7, loc="lower right")
+    ax.set_ylabel(f"error against dt = {timing['reference_dt']:.3g} s [%]")
+    ax.set_title(
+        f"time step: moving load, v = {TIME_SPEED:g} m/s, l = {TIME_ELEMENT:g} m", fontsize=10
+    )
+    style_handles = [
+        Line2D([], [], color="k", marker="o", ls="-", label="history: max |diff| / peak"),
+        Line2D([], [], color="k", marker="x", ls=":", lw=0.8, label="every-step maximum"),
+    ]
+    ax.legend(handles=quantity_handles + style_handles, fontsize=8, loc="lower right")
 
     ax = axes[2]
-    ax.loglog(coupled["dt"], 100 * coupled["relative"], "o-", color="C4",
-              label="mid-track rail deflection history")  # fmt: skip
-    _slope_line(ax, coupled["dt"], 1.5 * 100 * coupled["relative"][0], 2, "$dt^2$")
+    ax.loglog(
+        coupled["dt"],
+        100 * coupled["relative"],
+        "o-",
+        color="C4",
+        ms=5,
+        label="mid-track rail deflection history",
+    )
+    _slope_line(ax, coupled["dt"], 1.6 * 100 * coupled["relative"][0], 2, "$dt^2$")
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlim(coupled["dt"].min() / 1.3, coupled["dt"].max() * 1.8)
     ax.set_xlabel("time step dt [s]")
-    ax.set_ylabel(f"max |w - w_ref| / max |w_ref| [%] (dt_ref = {COUPLED_REFERENCE_STEP:g} s)")
-    ax.set_title("time step (coupled vehicle, harmonic irregularity)", fontsize=10)
-    ax.legend(fontsize=7, loc="lower right")
+    ax.set_ylabel(f"error against dt = {COUPLED_REFERENCE_STEP:g} s [%]")
+    ax.set_title("time step: coupled vehicle at 80 km/h, harmonic irregularity", fontsize=10)
+    ax.legend(fontsize=8, loc="lower right")
     for ax in axes:
         ax.grid(alpha=0.3, which="both")
     fig.savefig(path, dpi=110)
@@ -257,22 +372,27 @@ def _md_table(header: list[str], rows: list[list[str]]) -> str:
     return "\n".join(lines)
 
 
-def _pct(x: float, digits: int = 2) -> str:
-    return f"{100 * x:+.{digits}e} %" if abs(100 * x) < 1e-2 else f"{100 * x:+.4f} %"
+def _pct(x: float) -> str:
+    """A relative error as a percentage: 4 decimals, or 3 significant digits if small."""
+    return f"{100 * x:+.2e} %" if abs(100 * x) < 1e-2 else f"{100 * x:+.4f} %"
 
 
-def table1_markdown(frame: pd.DataFrame) -> str:
-    """The Table 1 comparison and the FE errors of the four quantities."""
+def table1_markdown(frame: pd.DataFrame) -> tuple[str, str]:
+    """The Table 1 comparison, and the FE errors of the four quantities."""
     rows1, rows2 = [], []
     for r in frame.to_dict("records"):
-        rows1.append([
-            f"{r['speed_m_s']:g}", f"{r['paper_reference_mm_per_kN']:.5f}",
-            f"{r['paper_fem_mm_per_kN']:.5f}", f"{r['semi_analytic_rail_deflection']:.5f}",
-            f"{r['fe_rail_deflection']:.5f}",
-            f"{r['semi_analytic_vs_paper_reference_percent']:+.2f}",
-            f"{r['paper_fem_vs_semi_analytic_percent']:+.2f}",
-            f"{r['fe_error_rail_deflection_percent']:+.4f}",
-        ])  # fmt: skip
+        rows1.append(
+            [
+                f"{r['speed_m_s']:g}",
+                f"{r['paper_reference_mm_per_kN']:.5f}",
+                f"{r['paper_fem_mm_per_kN']:.5f}",
+                f"{r['semi_analytic_rail_deflection']:.5f}",
+                f"{r['fe_rail_deflection']:.5f}",
+                f"{r['semi_analytic_vs_paper_reference_percent']:+.2f}",
+                f"{r['paper_fem_vs_semi_analytic_percent']:+.2f}",
+                f"{r['fe_error_rail_deflection_percent']:+.4f}",
+            ]
+        )
         rows2.append(
             [f"{r['speed_m_s']:g}"]
             + [f"{r[f'semi_analytic_{q}']:.5g}" for q in QUANTITIES[1:]]
@@ -280,16 +400,34 @@ def table1_markdown(frame: pd.DataFrame) -> str:
             + [f"{r['track_length_m']:.1f}", f"{r['time_step_s']:.3g}", f"{r['steps']:d}"]
         )
     t1 = _md_table(
-        ["v [m/s]", "paper reference", "paper FEM", "semi-analytic", "slabtrack FE",
-         "semi-an. vs paper ref. [%]", "paper FEM vs semi-an. [%]", "FE vs semi-an. [%]"],
+        [
+            "v [m/s]",
+            "paper reference",
+            "paper FEM",
+            "semi-analytic",
+            "slabtrack FE",
+            "semi-an. vs paper ref. [%]",
+            "paper FEM vs semi-an. [%]",
+            "FE vs semi-an. [%]",
+        ],
         rows1,
-    )  # fmt: skip
+    )
     t2 = _md_table(
-        ["v [m/s]", "slab defl. [mm/kN]", "rail moment [N m/kN]", "slab moment [N m/kN]",
-         "FE err. rail defl. [%]", "FE err. slab defl. [%]", "FE err. rail moment [%]",
-         "FE err. slab moment [%]", "track [m]", "dt [s]", "steps"],
+        [
+            "v [m/s]",
+            "slab defl. [mm/kN]",
+            "rail moment [N m/kN]",
+            "slab moment [N m/kN]",
+            "FE err. rail defl. [%]",
+            "FE err. slab defl. [%]",
+            "FE err. rail moment [%]",
+            "FE err. slab moment [%]",
+            "track [m]",
+            "dt [s]",
+            "steps",
+        ],
         rows2,
-    )  # fmt: skip
+    )
     return t1, t2
 
 
@@ -298,46 +436,75 @@ def mesh_markdown(mesh: dict) -> str:
     parts = []
     for speed in MESH_SPEEDS:
         m = mesh[speed]
-        rows = [[f"{le:g}"] + [_pct(m["errors"][q][i]) for q in QUANTITIES]
-                for i, le in enumerate(MESH_LENGTHS)]  # fmt: skip
-        rows.append(["**observed rate**"] + [f"**{m['rates'][q]:.2f}**" for q in QUANTITIES])
+        rows = [
+            [f"{le:g}"] + [_pct(m["errors"][q][i]) for q in QUANTITIES]
+            for i, le in enumerate(MESH_LENGTHS)
+        ]
+        rows.append(["**rate, all l**"] + [f"**{m['rates'][q]:.2f}**" for q in QUANTITIES])
+        rows.append(
+            [f"rate, l = {MESH_LENGTHS[0]:g} .. {MESH_LENGTHS[2]:g}"]
+            + [f"{m['rates_coarse'][q]:.2f}" for q in QUANTITIES]
+        )
         ref = m["reference"]
         parts.append(
             f"v = {speed:g} m/s (semi-analytic maxima per kN: rail "
             f"{ref['rail_deflection'] * 1e3:.6f} mm, slab {ref['slab_deflection'] * 1e3:.6f} mm, "
-            f"rail moment {ref['rail_moment']:.3f} N m, slab moment {ref['slab_moment']:.3f} N m)"
+            f"rail moment {ref['rail_moment']:.3f} N m, slab moment {ref['slab_moment']:.3f} N m):"
             "\n\n" + _md_table(["l [m]"] + [LABELS[q] for q in QUANTITIES], rows)
         )
     return "\n\n".join(parts)
 
 
-def time_markdown(timing: dict, coupled: dict) -> tuple[str, str]:
-    """The moving-load and coupled time-step tables."""
-    rows = []
+def time_markdown(timing: dict, coupled: dict) -> tuple[str, str, str]:
+    """The moving-load time-step tables (maxima, histories) and the coupled one."""
+    rows_max, rows_hist = [], []
     for i, (n, dt) in enumerate(zip(TIME_DIVISIONS, timing["dt"], strict=True)):
-        rows.append([f"l/({n} v) = {dt:.4g}"]
-                    + [_pct(timing["time_errors"][q][i]) for q in QUANTITIES]
-                    + [_pct(timing["total_errors"]["rail_deflection"][i])])  # fmt: skip
-    rows.append(["**observed rate**"] + [f"**{timing['rates'][q]:.2f}**" for q in QUANTITIES]
-                + [""])  # fmt: skip
-    t1 = _md_table(["dt [s]"] + [f"{LABELS[q]} vs fine dt" for q in QUANTITIES]
-                   + ["rail deflection vs semi-analytic"], rows)  # fmt: skip
-    rows = [[f"{dt:.5g}", f"{e * 1e9:.4g}", f"{100 * r:.3e} %"]
-            for dt, e, r in zip(coupled["dt"], coupled["errors"], coupled["relative"],
-                                strict=True)]  # fmt: skip
-    t2 = _md_table(["dt [s]", "max abs difference [nm]", "relative to peak"], rows)
-    return t1, t2
+        label = f"l/({n} v) = {dt:.4g}"
+        rows_max.append(
+            [label]
+            + [_pct(timing["max_errors"][q][i]) for q in QUANTITIES]
+            + [_pct(timing["total_errors"]["rail_deflection"][i])]
+        )
+        rows_hist.append(
+            [label] + [f"{100 * timing['history_errors'][q][i]:.3e} %" for q in QUANTITIES]
+        )
+    rows_max.append(["rate"] + [f"{timing['max_rates'][q]:.2f}" for q in QUANTITIES] + [""])
+    rows_hist.append(
+        ["**rate, all dt**"] + [f"**{timing['history_rates'][q]:.2f}**" for q in QUANTITIES]
+    )
+    rows_hist.append(
+        ["rate, three finest"] + [f"{timing['history_rates_fine'][q]:.2f}" for q in QUANTITIES]
+    )
+    t_max = _md_table(
+        ["dt [s]"] + [LABELS[q] for q in QUANTITIES] + ["rail deflection vs semi-analytic"],
+        rows_max,
+    )
+    t_hist = _md_table(["dt [s]"] + [LABELS[q] for q in QUANTITIES], rows_hist)
+    rows = [
+        [f"{dt:.5g}", f"{e * 1e9:.4g}", f"{100 * r:.3e} %"]
+        for dt, e, r in zip(coupled["dt"], coupled["errors"], coupled["relative"], strict=True)
+    ]
+    t_coupled = _md_table(["dt [s]", "max abs difference [nm]", "relative to peak"], rows)
+    return t_max, t_hist, t_coupled
 
 
-def write_markdown(path: Path, frame: pd.DataFrame, summary: dict, mesh: dict, timing: dict,
-                   coupled: dict, seconds: dict) -> None:  # fmt: skip
+def write_markdown(
+    path: Path,
+    frame: pd.DataFrame,
+    summary: dict,
+    mesh: dict,
+    timing: dict,
+    coupled: dict,
+    seconds: dict,
+) -> None:
     """Assemble docs/validation.md from the measured numbers."""
     t1, t2 = table1_markdown(frame)
-    tm1, tm2 = time_markdown(timing, coupled)
+    t_max, t_hist, t_coupled = time_markdown(timing, coupled)
     worst = summary["worst_fe_error_percent"]
     checks = summary["checks"]
     sv, sp, hl = checks["standing_vehicle"], checks["superposition_80kmh"], checks["harmonic_10Hz"]
-    mr = {s: mesh[s]["rates"] for s in MESH_SPEEDS}
+    static, moving = mesh[MESH_SPEEDS[0]], mesh[MESH_SPEEDS[1]]
+    i_mesh_dt = int(np.argmin(np.abs(timing["dt"] - seconds["mesh_dt"])))
     text = TEMPLATE.format(
         table1=t1,
         table1_errors=t2,
@@ -354,20 +521,38 @@ def write_markdown(path: Path, frame: pd.DataFrame, summary: dict, mesh: dict, t
         sp_slab=sp["slab_deflection"]["error_percent"],
         sp_hist=sp["rail_deflection"]["max_history_difference_percent_of_peak"],
         hl_err=hl["max_difference_percent_of_peak"],
+        decay=DECAY,
         mesh_tables=mesh_markdown(mesh),
-        mesh_dt=min(MESH_LENGTHS) / (MESH_STEPS_PER_FINEST_ELEMENT * max(MESH_SPEEDS)),
+        mesh_dt=seconds["mesh_dt"],
         lengths=", ".join(f"{le:g}" for le in MESH_LENGTHS),
-        r0w=mr[0.0]["rail_deflection"], r0s=mr[0.0]["slab_deflection"],
-        r0m=mr[0.0]["rail_moment"], r0n=mr[0.0]["slab_moment"],
-        r1w=mr[150.0]["rail_deflection"], r1s=mr[150.0]["slab_deflection"],
-        r1m=mr[150.0]["rail_moment"], r1n=mr[150.0]["slab_moment"],
-        time_table=tm1,
-        coupled_table=tm2,
+        mesh_n=MESH_STEPS_PER_FINEST_ELEMENT,
+        s_w=static["rates"]["rail_deflection"],
+        s_s=static["rates"]["slab_deflection"],
+        s_m=static["rates"]["rail_moment"],
+        s_n=static["rates"]["slab_moment"],
+        d_w=moving["rates_coarse"]["rail_deflection"],
+        d_w_all=moving["rates"]["rail_deflection"],
+        d_s=moving["rates_coarse"]["slab_deflection"],
+        d_s_all=moving["rates"]["slab_deflection"],
+        d_m=moving["rates"]["rail_moment"],
+        d_n=moving["rates"]["slab_moment"],
+        d_w_last=_pct(moving["errors"]["rail_deflection"][-1]),
+        d_s_last=_pct(moving["errors"]["slab_deflection"][-1]),
+        s_w_last=_pct(static["errors"]["rail_deflection"][-1]),
+        s_s_last=_pct(static["errors"]["slab_deflection"][-1]),
+        w_max_time=_pct(timing["max_errors"]["rail_deflection"][i_mesh_dt]),
+        w_peak_mm=-1e3 * timing["peak_positions"]["rail_deflection"],
+        ws_peak_mm=-1e3 * timing["peak_positions"]["slab_deflection"],
+        max_table=t_max,
+        hist_table=t_hist,
+        coupled_table=t_coupled,
         t_speed=TIME_SPEED,
         t_le=TIME_ELEMENT,
         t_ref=timing["reference_dt"],
         t_ref_n=TIME_REFERENCE_DIVISION,
-        t_rates=", ".join(f"{LABELS[q]} {timing['rates'][q]:.2f}" for q in QUANTITIES),
+        t_interval=HISTORY_INTERVAL * 1e3,
+        h_rates=", ".join(f"{LABELS[q]} {timing['history_rates'][q]:.2f}" for q in QUANTITIES),
+        h_rates_fine=", ".join(f"{timing['history_rates_fine'][q]:.2f}" for q in QUANTITIES),
         t_mesh=", ".join(f"{LABELS[q]} {_pct(timing['mesh_error'][q])}" for q in QUANTITIES),
         c_steps=", ".join(f"{dt:g}" for dt in COUPLED_STEPS),
         c_ref=COUPLED_REFERENCE_STEP,
@@ -378,16 +563,15 @@ def write_markdown(path: Path, frame: pd.DataFrame, summary: dict, mesh: dict, t
         s_val=seconds["validation"],
         s_conv=seconds["convergence"],
         s_total=seconds["total"],
-        mesh_comment="", time_comment="", coupled_comment="",
-    )  # fmt: skip
+    )
     path.write_text(text)
 
 
 TEMPLATE = """\
 # Validation and convergence
 
-*Generated by `python docs/make_validation.py` (do not edit by hand; rerun it). Every number
-below is measured by that script.*
+*Generated by `python docs/make_validation.py`; do not edit by hand, rerun it. Every number
+on this page was measured by that script.*
 
 ## Method
 
@@ -398,25 +582,26 @@ c2 = 41.8 kN s/m²). The semi-analytic reference is the steady state of the *inf
 beam in the moving coordinate s = x − v t: the inverse Fourier transform of the wavenumber
 transfer functions W1, W2, EI1 ξ² W1, EI2 ξ² W2 (MODEL.md 7.1), evaluated as an exact sum of
 residues at the eight poles of the rational integrand (adaptive QUADPACK quadrature of the
-wavenumber integral when poles nearly coincide; both are in `slabtrack.analytic`). Its
-"max" is the largest value over s (`analytic.max_response`: a grid over the decay lengths of
-the poles, then a bounded 1-D maximisation).
+wavenumber integral if poles nearly coincide; both in `slabtrack.analytic`). Its "max" is
+the largest value over s (`analytic.max_response`: a grid over the decay lengths of the
+poles, then a bounded 1-D maximisation).
 
-**FE.** `slabtrack.validation.choose_setup` builds a finite track, free ends, long enough for
-a steady-state measurement: the load starts v ln(1000)/σ (at least 30 m) before the
-measuring point, σ = (c1 + c2)/(2(m1 + m2)) being the slowest decay rate of the track, so that
-the start-up transient has decayed to 1e-3; the track extends max(40 m, 0.35 s × v) beyond
-the measuring point so that waves reflected at the far end arrive after the load has passed.
-The measuring point is a node. The FE "max" is the largest value over **every time step** of
-the response at that node (deflection positive downward, sagging moment positive; the
-moment at a node is the mean of the Hermite curvatures of the two adjacent elements, times
-−EI). At a steady state the largest value in time at a fixed point equals the largest value
-over s of the moving-frame solution, so the two maxima are comparable. At v = 0 the FE run is
-one step from the static equilibrium with the load at the node.
+**FE.** `slabtrack.validation.choose_setup` builds a finite track with free ends, long
+enough for a steady-state measurement: the load starts v ln(1/decay)/σ (at least 30 m)
+before the measuring point, σ = (c1 + c2)/(2(m1 + m2)) being the slowest decay rate of the
+track, so that the start-up transient has decayed by the factor `decay` (1e-3 by default);
+the track extends max(40 m, 0.35 s × v) beyond the measuring point so that waves reflected
+at the far end arrive after the load has passed. The measuring point is a node. The FE
+"max" is the largest value over **every time step** of the response at that node
+(deflections positive downward, sagging moment positive; the moment at a node is −EI times
+the mean of the Hermite curvatures of the two adjacent elements). In a steady state the
+largest value in time at a fixed point is the largest value over s of the moving-frame
+solution, so the two maxima are comparable. At v = 0 the FE run is one step from the static
+equilibrium with the load on the node.
 
 ## Table 1 (the paper's section 4.1)
 
-`slabtrack validate` with {element_length:g} m elements and dt = l/(20 v) (at most 1e-4 s).
+`slabtrack validate`, {element_length:g} m elements, dt = l/(20 v) (at most 1e-4 s).
 Max rail deflection in mm/kN:
 
 {table1}
@@ -426,14 +611,14 @@ with the finite track used:
 
 {table1_errors}
 
-Largest |FE − semi-analytic| per quantity (issue bars in brackets), {within} the bars:
+Largest |FE − semi-analytic| per quantity, {within} the issue's bars:
 
 {worst}
 
 ![Figure 4: max rail deflection against speed](validation_figure4.png)
 
-Coupled-model checks of the same run: a vehicle standing still carries its axle load
-{sv_axle:.2f} kN per wheelset to {sv_err:.1e} %; on the paper's smooth track at 80 km/h
+Coupled-model checks of the same run: a vehicle standing still carries its axle load of
+{sv_axle:.2f} kN on each wheelset to {sv_err:.1e} %; on the paper's smooth track at 80 km/h
 the FE maxima at mid-track differ from four superposed semi-analytic moving axle loads by
 {sp_rail:+.3f} % (rail) and {sp_slab:+.3f} % (slab), largest rail-history difference
 {sp_hist:.3f} % of the peak; a moving 10 Hz harmonic load at 50 m/s matches the
@@ -443,44 +628,77 @@ semi-analytic history to {hl_err:.4f} % of its peak.
 
 ![Convergence: error against element length and time step](convergence.png)
 
+All convergence runs use `choose_setup(..., decay={decay:g})`: at the {decay:g} level the
+remaining start-up transient is below the errors measured (with the default 1e-3 it showed
+as a floor of about 2e-3 % in the slab deflection at 150 m/s).
+
 ### Element length
 
-The setup above with element lengths l = {lengths} m and a time step fixed at
-dt = l_min/(40 v) = {mesh_dt:.3g} s (at v = 150 m/s), so that the time error is far below
-the mesh error. Relative error of the FE maximum against the semi-analytic maximum:
+Element lengths l = {lengths} m; the time step is the same for all of them,
+dt = l_min/({mesh_n} v) = {mesh_dt:.3g} s at 150 m/s, so that the load moves 1/{mesh_n} of
+the finest element per step and lands on the measuring node. Relative error of the FE
+maximum against the semi-analytic maximum:
 
 {mesh_tables}
 
-Observed rates (slope of log error against log l over all four lengths): at v = 0 rail
-deflection {r0w:.2f}, slab deflection {r0s:.2f}, rail moment {r0m:.2f}, slab moment {r0n:.2f};
-at v = 150 m/s {r1w:.2f}, {r1s:.2f}, {r1m:.2f}, {r1n:.2f}.
+**Static (v = 0): deflections converge at {s_w:.2f} (rail) and {s_s:.2f} (slab), moments at
+{s_m:.2f} (rail) and {s_n:.2f} (slab)**, the theoretical rates: the Hermite cubic (Galerkin)
+solution of a beam on an elastic layer is accurate to O(l⁴) at the nodes, while its
+curvature is linear in each element and the mean of the two element-end curvatures at a
+node is accurate to O(l²). The moments are the least accurate quantity by far (−EI w'' under
+the load has a kink that a piecewise linear curvature cannot follow): the rail moment needs
+l ≈ 0.25 m for 1 % (the rail's decay length (4 EI1/k1)^(1/4) is 1.4 m).
 
-{mesh_comment}
+**At v = 150 m/s** the moments converge as in statics ({d_m:.2f}, {d_n:.2f}); the rail
+deflection at {d_w:.2f} over l = 1 .. 0.25 m ({d_w_all:.2f} over all four), the slab
+deflection at {d_s:.2f} over l = 1 .. 0.25 m ({d_s_all:.2f} over all four). The deflections
+depart from O(l⁴) because at l ≤ 0.25 m their mesh errors (static: {s_w_last} rail,
+{s_s_last} slab at l = 0.125 m) fall to the level of two errors that do not depend on l:
+the time step ({w_max_time} in the rail-deflection maximum at dt = {mesh_dt:.3g} s, measured
+in the time-step study below: the peak of the rail deflection at a node occurs when the
+load is {w_peak_mm:.1f} mm past it, between two time steps) and the finite track (start-up
+transient and end reflections, of order 1e-5 % with decay = {decay:g}). At l = 0.125 m the
+measured errors are {d_w_last} (rail) and {d_s_last} (slab); the deflection rates over the
+finest pair are therefore not mesh rates.
 
 ### Time step
 
-Moving load at v = {t_speed:g} m/s, l = {t_le:g} m, dt = l/(n v). Relative error of the FE
-maximum against the run with dt = l/({t_ref_n} v) = {t_ref:.3g} s (the time error alone), and
-of the rail deflection against the semi-analytic value (time and mesh error):
+Moving load at v = {t_speed:g} m/s, l = {t_le:g} m, dt = l/(n v), against the run with
+dt = l/({t_ref_n} v) = {t_ref:.3g} s (the time error alone). The response histories at the
+measuring point, sampled every {t_interval:g} ms (common to all runs), largest difference
+relative to the reference history's peak:
 
-{time_table}
+{hist_table}
 
-Observed rates (all five steps): {t_rates}. The remaining mesh error at l = {t_le:g} m (finest
-dt against semi-analytic): {t_mesh}.
+**Newmark's average acceleration method converges at second order** in the histories:
+{h_rates} (over the three finest steps {h_rates_fine}).
 
-{time_comment}
+The every-step maxima (the quantity of the tables above) against the reference run's, and
+the rail deflection maximum against the semi-analytic value (time and mesh error):
 
-Coupled vehicle–track model: the paper preset on a 40 m track, the Manchester vehicle at
+{max_table}
+
+The time error of a maximum is not a clean power of dt, and the fitted rates above mean
+little: besides Newmark's O(dt²) error it contains the error of taking the maximum over
+discrete steps, which depends on where the true peak falls between two steps (the rail
+deflection at a node peaks when the load is {w_peak_mm:.1f} mm past it, the slab deflection
+{ws_peak_mm:.1f} mm; the load moves v dt = l/n per step). That error is bounded by
+O((v dt)²) but not monotone in dt. All of it is small: at l/(20 v), the Table 1 setting, the
+time error of every maximum is far below its mesh error at l = {t_le:g} m ({t_mesh}).
+
+**Coupled vehicle–track model.** The paper preset on a 40 m track, the Manchester vehicle at
 80 km/h over a harmonic irregularity of amplitude 0.1 mm and wavelength 0.9 m, 0.03 s from
-the static equilibrium, mid-track rail deflection history sampled every 2 ms; largest
-difference from the run with dt = {c_ref:g} s (peak {c_peak:.4f} mm), for dt = {c_steps} s:
+the static equilibrium; mid-track rail deflection history sampled every 2 ms; largest
+difference from the run with dt = {c_ref:g} s (history peak {c_peak:.4f} mm), for
+dt = {c_steps} s:
 
 {coupled_table}
 
-Observed rate: {c_all:.2f} over all four steps; {c_coarse:.2f} over the three coarsest,
-{c_fine:.2f} over the three finest.
-
-{coupled_comment}
+Observed rate {c_all:.2f} over all four steps ({c_coarse:.2f} over the three coarsest,
+{c_fine:.2f} over the three finest), a little below 2: the wheel crosses element nodes,
+where the Hermite curvature of the rail (and so the contact stiffness seen by the wheel)
+jumps, which makes the forcing of the coupled system less smooth in time than Newmark's
+O(dt²) estimate assumes.
 
 ## Regenerate
 
@@ -489,15 +707,15 @@ python docs/make_validation.py
 ```
 
 It runs `slabtrack.validation.run_validation` (what `slabtrack validate --out DIR` runs) in
-a temporary folder, the convergence runs on two processes, and writes this file,
+a temporary folder, then the convergence runs on two processes, and writes this file,
 `docs/convergence.png` and `docs/validation_figure4.png`. Last run: {s_total:.0f} s in all
-({s_val:.0f} s validation, {s_conv:.0f} s convergence runs) on a 2-core machine.
+({s_val:.0f} s Table 1 validation, {s_conv:.0f} s convergence runs) on a 2-core machine.
 """
 
 
 # ---- main ---------------------------------------------------------------------------------------
 def main() -> int:
-    """Run everything and write the outputs."""
+    """Run everything and write the outputs; exit status 1 if the validation fails."""
     started = time.perf_counter()
     beam = validation.double_beam(slabtrack.load_config(preset="hussein-hunt-2006"))
 
@@ -510,17 +728,8 @@ def main() -> int:
     t_val = time.perf_counter() - started
 
     print("2/3 mesh and time-step convergence runs ...", flush=True)
-    dt_mesh = min(MESH_LENGTHS) / (MESH_STEPS_PER_FINEST_ELEMENT * max(MESH_SPEEDS))
-    jobs = [("moving", ("time", TIME_REFERENCE_DIVISION),
-             (TIME_SPEED, TIME_ELEMENT, TIME_ELEMENT / (TIME_REFERENCE_DIVISION * TIME_SPEED)))]
-    jobs += [("coupled", COUPLED_REFERENCE_STEP, (COUPLED_REFERENCE_STEP,))]
-    jobs += [("moving", (speed, le), (speed, le, dt_mesh if speed else 1e-4))
-             for speed in MESH_SPEEDS for le in sorted(MESH_LENGTHS)]
-    jobs += [("moving", ("time", n), (TIME_SPEED, TIME_ELEMENT, TIME_ELEMENT / (n * TIME_SPEED)))
-             for n in TIME_DIVISIONS]
-    jobs += [("coupled", dt, (dt,)) for dt in COUPLED_STEPS]  # fmt: skip
     t0 = time.perf_counter()
-    results = run_jobs(jobs)
+    results = run_jobs(convergence_jobs())
     t_conv = time.perf_counter() - t0
 
     print("3/3 analysis, figure and markdown ...", flush=True)
@@ -528,17 +737,28 @@ def main() -> int:
     timing = time_study(results, beam)
     coupled = coupled_study(results)
     plot_convergence(mesh, timing, coupled, DOCS / "convergence.png")
-    seconds = {"validation": t_val, "convergence": t_conv, "total": time.perf_counter() - started}
+    seconds = {
+        "validation": t_val,
+        "convergence": t_conv,
+        "total": time.perf_counter() - started,
+        "mesh_dt": min(MESH_LENGTHS) / (MESH_STEPS_PER_FINEST_ELEMENT * max(MESH_SPEEDS)),
+    }
     write_markdown(DOCS / "validation.md", frame, summary, mesh, timing, coupled, seconds)
     for speed in MESH_SPEEDS:
         rates = ", ".join(f"{q} {r:.2f}" for q, r in mesh[speed]["rates"].items())
-        print(f"  mesh rates at v = {speed:g} m/s: {rates}")
-    print("  time-step rates (moving load): "
-          + ", ".join(f"{q} {r:.2f}" for q, r in timing["rates"].items()))  # fmt: skip
-    print(f"  time-step rate (coupled history): {coupled['rate_all']:.2f} "
-          f"(coarse {coupled['rate_coarse']:.2f}, fine {coupled['rate_fine']:.2f})")
-    print(f"Wrote {DOCS / 'validation.md'}, convergence.png, validation_figure4.png in "
-          f"{seconds['total']:.0f} s (validation {'passed' if ok else 'FAILED'}).")
+        print(f"  mesh rates at v = {speed:g} m/s (all l): {rates}")
+    print(
+        "  time-step rates of the histories (moving load): "
+        + ", ".join(f"{q} {r:.2f}" for q, r in timing["history_rates"].items())
+    )
+    print(
+        f"  time-step rate of the coupled history: {coupled['rate_all']:.2f} "
+        f"(coarse {coupled['rate_coarse']:.2f}, fine {coupled['rate_fine']:.2f})"
+    )
+    print(
+        f"Wrote {DOCS / 'validation.md'}, convergence.png and validation_figure4.png in "
+        f"{seconds['total']:.0f} s (Table 1 validation {'passed' if ok else 'FAILED'})."
+    )
     return 0 if ok else 1
 
 

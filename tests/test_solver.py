@@ -8,11 +8,12 @@ import scipy.sparse.linalg as spla
 import slabtrack
 from slabtrack.solver.banded import (
     back_substitution,
+    band_matvec2,
     bandwidth,
     cholesky_rows,
     forward_substitution,
-    symmetric_band_matvec2,
-    to_rows,
+    forward_substitution_decaying,
+    full_band,
 )
 from slabtrack.solver.driver import Simulation, newmark_constants
 from slabtrack.track import assemble_track
@@ -65,15 +66,37 @@ def test_banded_cholesky_substitutions_match_scipy(kernel):
     full = np.zeros_like(b)
     full[s] = 1.0
     fwd(factor, full, full, 0)
-    np.testing.assert_allclose(e, full, rtol=0, atol=0)
+    np.testing.assert_allclose(e, full, rtol=0, atol=1e-15 * np.abs(full).max())
     out = np.empty(len(b) + 1)
-    symmetric_band_matvec2(to_rows(track.mass, bw), b, to_rows(track.stiffness, bw), 2 * b, out)
+    matvec = band_matvec2 if kernel == "compiled" else band_matvec2.py_func
+    matvec(full_band(track.mass, bw), b, full_band(track.stiffness, bw), 2 * b, out)
     np.testing.assert_allclose(
-        out[:-1],
-        track.mass @ b + track.stiffness @ (2 * b),
-        rtol=1e-12,
-        atol=1e-9 * np.abs(track.stiffness @ b).max(),
-    )
+        out[:-1], track.mass @ b + track.stiffness @ (2 * b), rtol=1e-12,
+        atol=1e-12 * np.abs(track.stiffness @ b).max(),
+    )  # fmt: skip
+
+
+def test_decaying_forward_substitution_is_exact_to_rounding():
+    """A point-load vector y = L^-1 N^T decays away from the load: stopping where
+    it is below 1e-20 of its peak changes y.y' and y.z by less than 1e-15."""
+    track = assemble_track(small_config(**{"track.length": 120.0}))
+    nm = newmark_constants(1e-4)
+    a = track.stiffness + nm[0] * track.mass + nm[1] * track.damping
+    factor = cholesky_rows(a, bandwidth(a))
+    n = a.shape[0]
+    e = track.rail_element_dofs[30]
+    values = np.array([0.3, 0.01, 0.7, -0.02])
+    full = np.zeros(n)
+    full[e] = values
+    forward_substitution(factor, full, full, int(e.min()))
+    cut = np.full(n, np.nan)  # whatever was there before is not read
+    start, end = forward_substitution_decaying(factor, cut, e, values, 1e-20)
+    assert start == e.min() and end < n // 2  # it did stop early
+    cut[:start] = 0.0
+    z = np.random.default_rng(0).standard_normal(n)
+    np.testing.assert_allclose(cut[start:end], full[start:end], rtol=1e-13, atol=1e-30)
+    assert abs(cut[:end] @ z[:end] - full @ z) <= 1e-15 * np.abs(full).max() * np.abs(z).sum()
+    assert abs(cut[:end] @ cut[:end] - full @ full) <= 1e-15 * (full @ full)
 
 
 def test_slow_moving_load_follows_the_static_influence_line():
@@ -240,8 +263,10 @@ def test_time_step_convergence_with_smooth_forcing_is_exactly_second_order():
 
 
 def test_compiled_loop_matches_its_python_twin():
-    """The numba kernel and the same function interpreted give the same numbers
-    (rel 1e-12): same algorithm, only compilation differs."""
+    """The numba kernel and the same function interpreted give the same numbers to
+    rounding: same algorithm, only compilation (and fastmath reassociation of sums)
+    differs.  Within 1e-12 of each signal's peak; accelerations, which multiply
+    increments by 4/dt^2, within 1e-10 (measured 2e-16 .. 5e-12)."""
     cfg = small_config(
         **{
             "solver.duration": 0.002,
@@ -252,15 +277,16 @@ def test_compiled_loop_matches_its_python_twin():
     )
     fast = slabtrack.simulate(cfg).dataset
     slow = slabtrack.simulate(cfg.with_updates({"solver.backend": "python"})).dataset
-    for name in (
-        "rail_deflection",
-        "slab_moment",
-        "contact_force",
-        "vehicle_acceleration",
-        "rail_moment_max",
-        "foundation_force",
+    for name, rel in (
+        ("rail_deflection", 1e-12),
+        ("slab_moment", 1e-12),
+        ("contact_force", 1e-12),
+        ("rail_moment_max", 1e-12),
+        ("foundation_force", 1e-12),
+        ("vehicle_acceleration", 1e-10),
     ):
-        np.testing.assert_allclose(slow[name], fast[name], rtol=1e-12, atol=1e-14)
+        peak = float(np.abs(fast[name]).max())
+        np.testing.assert_allclose(slow[name], fast[name], rtol=0, atol=rel * peak)
 
 
 def test_sampling_keeps_every_step_extremes_and_matches_full_output():

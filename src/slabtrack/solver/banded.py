@@ -5,7 +5,14 @@ and banded; it is factorised once by LAPACK (``scipy.linalg.cholesky_banded``)
 and every step reuses the factor through the compiled substitutions below.
 
 Row storage used throughout: ``rows[i, k] = A[i, i - k]`` for ``k = 0..bw``
-(the lower band, one matrix row per array row, contiguous in memory).
+(the lower band, one matrix row per array row, contiguous in memory).  The
+Cholesky factor keeps the *reciprocal* of its diagonal in column 0, so the
+substitutions multiply instead of divide.  The matrix-vector product uses the
+full band, ``full[i, bw + k] = A[i, i + k]`` for ``k = -bw..bw``.
+
+The compiled loops may reassociate sums (``fastmath`` with ``reassoc`` and
+``contract`` only: NaN and infinity keep their IEEE meaning, so divergence is
+still detected).  Results are deterministic for a given build.
 """
 
 from __future__ import annotations
@@ -31,8 +38,19 @@ def to_rows(matrix: sp.spmatrix, bw: int) -> np.ndarray:
     return rows
 
 
+def full_band(matrix: sp.spmatrix, bw: int) -> np.ndarray:
+    """Both halves of the band of a sparse matrix, shape (n, 2 bw + 1):
+    ``full[i, bw + k] = A[i, i + k]`` (zero outside the matrix)."""
+    coo = matrix.tocoo()
+    keep = np.abs(coo.col - coo.row) <= bw
+    full = np.zeros((matrix.shape[0], 2 * bw + 1))
+    np.add.at(full, (coo.row[keep], bw + coo.col[keep] - coo.row[keep]), coo.data[keep])
+    return full
+
+
 def cholesky_rows(matrix: sp.spmatrix, bw: int) -> np.ndarray:
-    """Cholesky factor L (A = L L^T) of a banded SPD matrix, in row storage.
+    """Cholesky factor L (A = L L^T) of a banded SPD matrix, in row storage, with the
+    reciprocal ``1 / L[i, i]`` in column 0.
 
     Raises
     ------
@@ -48,53 +66,121 @@ def cholesky_rows(matrix: sp.spmatrix, bw: int) -> np.ndarray:
     out = np.zeros_like(rows)
     for k in range(bw + 1):
         out[k:, k] = factor[k, : n - k]
+    out[:, 0] = 1.0 / out[:, 0]
     return out
 
 
-@njit(cache=True)
+_FAST = {"reassoc", "contract"}
+
+
+@njit(cache=True, fastmath=_FAST)
 def forward_substitution(factor: np.ndarray, b: np.ndarray, y: np.ndarray, start: int) -> None:
     """Solve ``L y = b`` in place for rows ``start..n-1``, with ``b[i] = 0`` for ``i < start``.
 
     ``y`` may alias ``b``.  Entries of ``y`` before ``start`` are left untouched
-    and must be zero in the caller's view.
+    and must be zero in the caller's view.  In the interior the terms that do not
+    depend on ``y[i-1]`` are summed first, which shortens the dependency chain
+    from one row to the next to two operations.
     """
     n, width = factor.shape
-    for i in range(start, n):
+    w1 = width - 1
+    for i in range(start, min(n, start + w1)):
         s = b[i]
-        kmax = min(width - 1, i - start)
-        for k in range(1, kmax + 1):
+        for k in range(1, i - start + 1):
             s -= factor[i, k] * y[i - k]
-        y[i] = s / factor[i, 0]
+        y[i] = s * factor[i, 0]
+    for i in range(start + w1, n):
+        acc = 0.0
+        for k in range(2, width):
+            acc += factor[i, k] * y[i - k]
+        y[i] = (b[i] - acc - factor[i, 1] * y[i - 1]) * factor[i, 0]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=_FAST)
+def forward_substitution_decaying(
+    factor: np.ndarray, y: np.ndarray, dofs: np.ndarray, values: np.ndarray, cutoff: float
+) -> tuple[int, int]:
+    """``y = L^-1 b`` for a point load ``b`` (``values`` at the rows ``dofs``; rows equal
+    to ``n`` are ignored), stopped where the solution has decayed below ``cutoff``
+    times its largest entry over a whole band width.  Returns ``(start, end)``:
+    ``y[start:end]`` is written, and the solution is zero before ``start``.
+
+    Past ``end`` the true entries are below ``cutoff * max|y|`` and keep decaying
+    (the rows beyond are a stable homogeneous recurrence), so with ``cutoff`` far
+    below the double-precision epsilon the truncation is invisible in the sums
+    that use ``y``.
+    """
+    n, width = factor.shape
+    start, last = n, -1
+    for q in range(dofs.shape[0]):
+        if dofs[q] < n:
+            start = min(start, dofs[q])
+            last = max(last, dofs[q])
+    if last < 0:
+        return n, n
+    biggest = 0.0
+    head = min(n, max(last + 1, start + width - 1))
+    for i in range(start, head):  # rows with load terms or a short band
+        s = 0.0
+        for q in range(dofs.shape[0]):
+            if dofs[q] == i:
+                s += values[q]
+        for k in range(1, min(width - 1, i - start) + 1):
+            s -= factor[i, k] * y[i - k]
+        s *= factor[i, 0]
+        y[i] = s
+        biggest = max(biggest, abs(s))
+    threshold = cutoff * biggest
+    small = 0
+    for i in range(head, n):  # homogeneous recurrence, full band
+        acc = 0.0
+        for k in range(2, width):
+            acc += factor[i, k] * y[i - k]
+        s = -(acc + factor[i, 1] * y[i - 1]) * factor[i, 0]
+        y[i] = s
+        if abs(s) <= threshold:
+            small += 1
+            if small >= width:
+                return start, i + 1
+        else:
+            small = 0
+            if abs(s) > biggest:
+                biggest = abs(s)
+                threshold = cutoff * biggest
+    return start, n
+
+
+@njit(cache=True, fastmath=_FAST)
 def back_substitution(factor: np.ndarray, y: np.ndarray, x: np.ndarray) -> None:
     """Solve ``L^T x = y`` in place (``x`` may alias ``y``)."""
     n, width = factor.shape
-    for i in range(n - 1, -1, -1):
+    w1 = width - 1
+    for i in range(n - 1, max(n - 1 - w1, -1), -1):
         s = y[i]
-        kmax = min(width - 1, n - 1 - i)
-        for k in range(1, kmax + 1):
+        for k in range(1, n - i):
             s -= factor[i + k, k] * x[i + k]
-        x[i] = s / factor[i, 0]
+        x[i] = s * factor[i, 0]
+    for i in range(n - 1 - w1, -1, -1):
+        acc = 0.0
+        for k in range(2, width):
+            acc += factor[i + k, k] * x[i + k]
+        x[i] = (y[i] - acc - factor[i + 1, 1] * x[i + 1]) * factor[i, 0]
 
 
-@njit(cache=True)
-def symmetric_band_matvec2(
-    a_rows: np.ndarray, x: np.ndarray, b_rows: np.ndarray, y: np.ndarray, out: np.ndarray
+@njit(cache=True, fastmath=_FAST)
+def band_matvec2(
+    a_full: np.ndarray, x: np.ndarray, b_full: np.ndarray, y: np.ndarray, out: np.ndarray
 ) -> None:
-    """``out[:n] = A x + B y`` for symmetric banded A, B of equal width in row storage."""
-    n, width = a_rows.shape
+    """``out[:n] = A x + B y`` for banded A, B of equal width in full-band storage."""
+    n, width = a_full.shape
+    bw = (width - 1) // 2
     for i in range(n):
-        out[i] = a_rows[i, 0] * x[i] + b_rows[i, 0] * y[i]
-    for i in range(n):
-        kmax = min(width - 1, i)
         s = 0.0
-        xi = x[i]
-        yi = y[i]
-        for k in range(1, kmax + 1):
-            a = a_rows[i, k]
-            b = b_rows[i, k]
-            s += a * x[i - k] + b * y[i - k]
-            out[i - k] += a * xi + b * yi
-        out[i] += s
+        o = i - bw
+        if bw <= i < n - bw:
+            for k in range(width):
+                s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
+        else:
+            for k in range(max(0, -o), min(width, n - o)):
+                s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
+        out[i] = s

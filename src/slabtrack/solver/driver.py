@@ -19,7 +19,7 @@ from ..contact import hertz_coefficient
 from ..irregularity import make_profile
 from ..track import TrackModel, assemble_track
 from ..vehicle import VehicleModel, build_vehicle
-from .banded import bandwidth, cholesky_rows, to_rows
+from .banded import bandwidth, cholesky_rows, full_band
 from .kernel import EXPLODED, NEWTON_FAILED, NOT_FINITE, OK, run_steps
 from .static import static_equilibrium
 
@@ -147,7 +147,7 @@ class Simulation:
             abs(track.stiffness) + abs(track.mass) + abs(track.damping)
         )
         self.factor = cholesky_rows(keff, bw)
-        self.m_rows, self.c_rows = to_rows(track.mass, bw), to_rows(track.damping, bw)
+        self.m_full, self.c_full = full_band(track.mass, bw), full_band(track.damping, bw)
 
         self.wheel_x0, self.load_x0, self.loads = _initial_positions(cfg, vehicle)
         self.profile = irregularity_profile(cfg.irregularity)
@@ -252,8 +252,8 @@ class Simulation:
         cfg = self.cfg
         started = time.perf_counter()
         code, steps, _ = self.kernel(
-            self.steps_done, count, self.dt, self.newmark, self.factor, self.m_rows,
-            self.c_rows, self.u, self.v, self.a, self.rail_el, self.slab_el,
+            self.steps_done, count, self.dt, self.newmark, self.factor, self.m_full,
+            self.c_full, self.u, self.v, self.a, self.rail_el, self.slab_el,
             self.track.element_length, cfg.vehicle.speed, self.wheel_x0,
             self.irregularity_under_wheels(self.steps_done, count), self.coefficient,
             self.tolerance, cfg.solver.max_iterations, self.delta, self.veh_kinv, self.veh_m,

@@ -27,7 +27,15 @@ import math
 import numpy as np
 from numba import njit
 
-from .banded import back_substitution, forward_substitution, symmetric_band_matvec2
+from .banded import (
+    back_substitution,
+    band_matvec2,
+    forward_substitution,
+    forward_substitution_decaying,
+)
+
+WHEEL_CUTOFF = 1e-20
+"""Relative size below which a wheel's influence vector y_k is taken as decayed."""
 
 OK, NEWTON_FAILED, NOT_FINITE, EXPLODED = 0, 1, 2, 3
 
@@ -240,8 +248,8 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
     dt,
     nm,
     factor,
-    m_rows,
-    c_rows,
+    m_full,
+    c_full,
     u,
     v,
     a,
@@ -302,6 +310,8 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
     unew = np.zeros(n + 1)
     ys = np.zeros((nw, n + 1))
     starts = np.zeros(nw, dtype=np.int64)
+    ends = np.zeros(nw, dtype=np.int64)
+    wdofs = np.zeros(4, dtype=np.int64)
     comp = np.zeros((nw, nw))
     delta0 = np.zeros(nw)
     force = np.zeros(nw)
@@ -352,7 +362,7 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
         for i in range(n):
             ut[i] = a3 * v[i] + (1.0 + a4) * a[i]
             vt[i] = (1.0 + a5) * v[i] + a6 * a[i]
-        symmetric_band_matvec2(m_rows, ut, c_rows, vt, rhs)
+        band_matvec2(m_full, ut, c_full, vt, rhs)
         amp_new = math.cos(load_omega * t)
         amp_old = math.cos(load_omega * (t - dt))
         for p in range(load_x0.shape[0]):
@@ -378,30 +388,26 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
             x = wheel_x0[k] + speed * t
             e = min(max(int(x / length), 0), n_el - 1)
             hermite_at((x - e * length) / length, length, shape)
-            s = n
             w_old = 0.0
             for q in range(4):
-                s = min(s, rail_el[e, q])
-                w_old += shape[q] * u[rail_el[e, q]]
-            starts[k] = s
-            yk = ys[k]
-            for i in range(s, n + 1):
-                yk[i] = 0.0
-            for q in range(4):
-                yk[rail_el[e, q]] += shape[q]
-            yk[n] = 0.0
-            forward_substitution(factor, yk, yk, s)
+                dof = rail_el[e, q]
+                w_old += shape[q] * u[dof]
+                wdofs[q] = dof
+            starts[k], ends[k] = forward_substitution_decaying(
+                factor, ys[k], wdofs, shape, WHEEL_CUTOFF
+            )
             delta0[k] = -w_old - irregularity[local, k]
         for j in range(nw):
             sj = starts[j]
             acc = 0.0
-            for i in range(sj, n):
+            for i in range(sj, ends[j]):
                 acc += ys[j, i] * rhs[i]
             delta0[j] -= acc
             for k in range(j, nw):
                 s0 = max(sj, starts[k])
+                s1 = min(ends[j], ends[k])
                 acc = 0.0
-                for i in range(s0, n):
+                for i in range(s0, s1):
                     acc += ys[j, i] * ys[k, i]
                 comp[j, k] = acc
                 comp[k, j] = acc
@@ -436,7 +442,7 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
         for k in range(nw):
             fk = force[k]
             if fk != 0.0:
-                for i in range(starts[k], n):
+                for i in range(starts[k], ends[k]):
                     rhs[i] += fk * ys[k, i]
         back_substitution(factor, rhs, unew)  # unew <- du
         total = 0.0

@@ -1,0 +1,251 @@
+"""slabtrack benchmarks: ``python benchmarks/run.py [--quick] [--skip NAME ...]``.
+
+Prints a table and writes ``benchmarks/results/latest.json``.  Measured, never
+asserted: the figures go in the README's Performance section.
+
+1. the paper's base case: solver time, time per step, steps, DOFs (median of 5
+   after a warm-up run, so numba compilation is excluded);
+2. the moving unit load on the Hussein & Hunt track, 200 m, 0.5 m elements,
+   dt = 1e-4 s, 150 m/s, by slabtrack and by the same discrete model in
+   OpenSeesPy (``benchmarks/opensees_twin.py``; skipped when openseespy does not
+   import);
+3. scaling: time per step against DOFs (track length 50 .. 2000 m) and against
+   the number of vehicles (1 .. 8);
+4. the default 36-case sweep, wall time with 1 and 2 workers (cluster start
+   included);
+5. ``slabtrack run`` as a whole process, first call (empty numba cache) and
+   second call;
+6. peak memory of a long run against the number of output samples.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import slabtrack
+from slabtrack.solver.driver import Simulation
+
+HERE = Path(__file__).resolve().parent
+RESULTS = HERE / "results"
+
+
+def _median_advance(cfg, repeats: int = 5) -> tuple[float, int, Simulation]:
+    """Median wall time of the step loop alone (models built outside the timing)."""
+    times = []
+    sim = None
+    for i in range(repeats + 1):
+        sim = Simulation(cfg)
+        started = time.perf_counter()
+        while sim.steps_done < sim.n_steps:
+            assert sim.advance(1 << 30), sim.message
+        if i:  # the first run warms up (loads or compiles the kernel)
+            times.append(time.perf_counter() - started)
+    return statistics.median(times), sim.n_steps, sim
+
+
+def base_case(repeats: int) -> dict:
+    cfg = slabtrack.load_config(preset="paper")
+    t, steps, sim = _median_advance(cfg, repeats)
+    walls = []
+    for _ in range(repeats):
+        started = time.perf_counter()
+        slabtrack.simulate(cfg)
+        walls.append(time.perf_counter() - started)
+    return {
+        "solver_seconds": t,
+        "simulate_seconds": statistics.median(walls),
+        "steps": steps,
+        "microseconds_per_step": 1e6 * t / steps,
+        "track_dofs": sim.track.n_dofs,
+        "vehicle_dofs": sim.vehicle.n_dofs,
+    }
+
+
+def opensees_comparison(repeats: int) -> dict:
+    try:
+        sys.path.insert(0, str(HERE))
+        import opensees_twin
+    except Exception as exc:  # noqa: BLE001 - optional dependency
+        return {"skipped": f"{type(exc).__name__}: {exc}"}
+    try:
+        import openseespy.opensees  # noqa: F401
+    except Exception as exc:  # noqa: BLE001
+        return {"skipped": f"openseespy does not import: {exc}"}
+    cfg = opensees_twin.slabtrack_config()
+    slab_times, ops_times = [], []
+    res = slabtrack.simulate(cfg)  # warm-up
+    for _ in range(repeats):
+        started = time.perf_counter()
+        res = slabtrack.simulate(cfg)
+        slab_times.append(time.perf_counter() - started)
+    ops_out = None
+    for _ in range(max(1, repeats // 2)):
+        ops_out = opensees_twin.run_opensees(cfg)
+        ops_times.append(ops_out[2])
+    t_ops, w_ops, _ = ops_out
+    w_slab = res.dataset.rail_deflection.values[:, 0]
+    t_slab = res.dataset.time.values
+    n = min(len(w_ops), len(w_slab))
+    if not np.allclose(t_ops[:n], t_slab[:n], rtol=0, atol=1e-9):
+        raise RuntimeError("the two histories are not sampled at the same times")
+    diff = float(np.abs(w_ops[:n] - w_slab[:n]).max() / np.abs(w_slab[:n]).max())
+    slab, ops = statistics.median(slab_times), statistics.median(ops_times)
+    return {
+        "slabtrack_seconds": slab,
+        "slabtrack_solver_seconds": float(res.dataset.attrs["solver_time"]),
+        "opensees_seconds": ops,
+        "speedup": ops / slab,
+        "max_relative_difference": diff,
+        "steps": int(res.dataset.attrs["n_steps"]),
+        "track_dofs": int(res.dataset.attrs["track_dofs"]),
+    }
+
+
+def scaling(quick: bool) -> dict:
+    lengths = [50.0, 200.0, 800.0] if quick else [50.0, 200.0, 800.0, 2000.0]
+    steps = 2000
+    out_len = []
+    for length in lengths:
+        cfg = slabtrack.load_config(preset="paper").with_updates(
+            {
+                "track.length": length,
+                "solver.duration": steps * 1e-4,
+                "output.sample_interval": 1e-2,
+            }  # fmt: skip
+        )
+        t, n, sim = _median_advance(cfg, 3)
+        out_len.append({"track_length": length, "dofs": sim.track.n_dofs,
+                        "microseconds_per_step": 1e6 * t / n,
+                        "nanoseconds_per_dof_step": 1e9 * t / n / sim.track.n_dofs})  # fmt: skip
+    out_veh = []
+    for count in [1, 2, 4, 8]:
+        cfg = slabtrack.load_config(preset="paper").with_updates(
+            {
+                "track.length": 250.0,
+                "vehicle.count": count,
+                "vehicle.spacing": 25.0,
+                "solver.duration": steps * 1e-4,
+                "output.sample_interval": 1e-2,
+            }  # fmt: skip
+        )
+        t, n, sim = _median_advance(cfg, 3)
+        out_veh.append({"vehicles": count, "wheelsets": 4 * count, "dofs": sim.track.n_dofs,
+                        "microseconds_per_step": 1e6 * t / n})  # fmt: skip
+    per_dof = [r["nanoseconds_per_dof_step"] for r in out_len]
+    return {"track_length": out_len, "vehicles": out_veh,
+            "per_dof_cost_ratio_max_over_min": max(per_dof) / min(per_dof)}  # fmt: skip
+
+
+def _cli(*args: str, cwd: Path | None = None) -> float:
+    started = time.perf_counter()
+    subprocess.run([sys.executable, "-m", "slabtrack.cli", *args], check=True, cwd=cwd,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+    return time.perf_counter() - started
+
+
+def sweep() -> dict:
+    out = {}
+    for workers in (1, 2):
+        with tempfile.TemporaryDirectory() as tmp:
+            out[f"workers_{workers}_seconds"] = _cli("sweep", "--workers", str(workers),
+                                                     "--out", tmp, "-q")  # fmt: skip
+    return out
+
+
+def _numba_cache_files() -> list[Path]:
+    pkg = Path(slabtrack.__file__).parent
+    return [p for p in pkg.rglob("__pycache__/*") if p.suffix in (".nbi", ".nbc")]
+
+
+def whole_process() -> dict:
+    backup = Path(tempfile.mkdtemp())
+    files = _numba_cache_files()
+    for f in files:  # empty the cache for a true first call, restore afterwards
+        shutil.move(str(f), backup / f"{f.parent.parent.name}__{f.name}")
+    try:
+        first = _cli("run", "-q")
+    finally:
+        for f in files:
+            if not f.exists():
+                shutil.move(str(backup / f"{f.parent.parent.name}__{f.name}"), f)
+        shutil.rmtree(backup, ignore_errors=True)
+    seconds = [_cli("run", "-q") for _ in range(3)]
+    return {"first_call_seconds": first, "second_call_seconds": statistics.median(seconds)}
+
+
+def memory() -> dict:
+    code = (
+        "import resource, slabtrack, sys\n"
+        "cfg = slabtrack.load_config(preset='paper').with_updates({'track.length': 500.0,"
+        " 'solver.duration': float(sys.argv[1]), 'output.sample_interval': float(sys.argv[2])})\n"
+        "slabtrack.simulate(cfg)\n"
+        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
+    )
+    rows = []
+    for duration, interval in ((0.5, 1e-2), (2.0, 1e-2), (2.0, 1e-4)):
+        proc = subprocess.run([sys.executable, "-c", code, str(duration), str(interval)],
+                              check=True, capture_output=True, text=True)  # fmt: skip
+        steps = round(duration / 1e-4)
+        rows.append({"steps": steps, "samples": round(duration / interval) + 1,
+                     "peak_rss_mb": int(proc.stdout.split()[-1]) / 1024})  # fmt: skip
+    return {"runs": rows, "track_dofs": 4 * 1001}
+
+
+def machine() -> dict:
+    info = {"python": platform.python_version(), "platform": platform.platform(),
+            "cpu_count": os.cpu_count(), "numpy": np.__version__}  # fmt: skip
+    try:
+        import numba
+
+        info["numba"] = numba.__version__
+        lines = Path("/proc/cpuinfo").read_text().splitlines()
+        names = [line.split(":", 1)[1].strip() for line in lines if line.startswith("model name")]
+        info["cpu"] = names[0] if names else "unknown"
+    except Exception:  # noqa: BLE001
+        pass
+    return info
+
+
+BENCHMARKS = {
+    "base_case": lambda a: base_case(a.repeats),
+    "opensees": lambda a: opensees_comparison(a.repeats),
+    "scaling": lambda a: scaling(a.quick),
+    "sweep": lambda a: sweep(),
+    "whole_process": lambda a: whole_process(),
+    "memory": lambda a: memory(),
+}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="fewer sizes")
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--skip", nargs="*", default=[], choices=list(BENCHMARKS))
+    parser.add_argument("--only", nargs="*", default=None, choices=list(BENCHMARKS))
+    args = parser.parse_args()
+    results = {"machine": machine(), "date": time.strftime("%Y-%m-%d %H:%M:%S")}
+    for name, bench in BENCHMARKS.items():
+        if name in args.skip or (args.only is not None and name not in args.only):
+            continue
+        print(f"== {name}", flush=True)
+        results[name] = bench(args)
+        print(json.dumps(results[name], indent=1), flush=True)
+    RESULTS.mkdir(exist_ok=True)
+    (RESULTS / "latest.json").write_text(json.dumps(results, indent=2))
+    print(f"written {RESULTS / 'latest.json'}")
+
+
+if __name__ == "__main__":
+    main()
