@@ -60,10 +60,10 @@ LABELS = {
     "slab_moment": "slab moment",
 }
 
-DECAY = 1e-5
-"""Start-up decay of the convergence runs' setups (``choose_setup(decay=...)``; the Table 1
-runs use its default 1e-3): the load starts 1.67 times farther from the measuring point, so
-that the start-up transient is far below the mesh errors."""
+MESH_DECAY = 1e-5
+"""Start-up decay of the mesh study's setups (``choose_setup(decay=...)``; Table 1 uses its
+default 1e-3): the load starts 1.67 times farther from the measuring point, so that the
+start-up transient is far below the mesh errors."""
 
 MESH_SPEEDS = (0.0, 150.0)
 """Load speeds of the mesh study [m/s]."""
@@ -80,8 +80,21 @@ TIME_DIVISIONS = (5, 10, 20, 40, 80)
 """Time steps dt = l / (n v) of the moving-load time-step study."""
 TIME_REFERENCE_DIVISION = 320
 """The reference run of the time-step study: dt = l / (320 v)."""
+TIME_DECAY = 1e-3
+"""Start-up decay of the time-step study's setup: the Table 1 setup."""
 HISTORY_INTERVAL = 1e-3
-"""Sampling interval of the time-step study's histories [s] (a multiple of every step)."""
+"""Sampling interval of the time-step studies' histories [s] (a multiple of every step)."""
+
+RESOLVED_ELEMENT = 1.0
+"""Element length of the supplementary time-step study [m]: its highest mode is low enough
+to be resolved by the finer steps."""
+RESOLVED_DIVISIONS = (5, 10, 20, 40, 80, 160, 320)
+"""Its time steps, dt = TIME_ELEMENT / (n v) (the same values as the main study's, and finer)."""
+RESOLVED_REFERENCE_DIVISION = 1280
+"""Its reference run, dt = TIME_ELEMENT / (1280 v)."""
+RESOLVED_DECAY = 0.1
+"""Its setup: the load starts 30 m before the measuring point and stops 3 m past it (time
+error alone: no comparison with the steady state)."""
 
 COUPLED_STEPS = (2.5e-5, 1.25e-5, 6.25e-6, 3.125e-6)
 """Time steps of the coupled-model study [s]."""
@@ -102,16 +115,24 @@ vehicle at 80 km/h over a 0.1 mm, 0.9 m harmonic irregularity for 0.03 s."""
 
 # ---- FE runs (executed in worker processes) --------------------------------------------------
 def moving_load_run(
-    speed: float, element_length: float, time_step: float, histories: bool = False
+    speed: float,
+    element_length: float,
+    time_step: float,
+    decay: float,
+    histories: bool = False,
+    stop_after: float | None = None,
 ) -> dict:
     """FE maxima per kN at the measuring point of the validation setup for ``speed``
-    (as :func:`slabtrack.validation.validate_speed`, with :data:`DECAY`), with the
-    given element length and time step; with ``histories`` also the four response
-    histories there, sampled every :data:`HISTORY_INTERVAL`."""
+    (:func:`slabtrack.validation.choose_setup` with ``decay``, as
+    :func:`slabtrack.validation.validate_speed`), with the given element length and time
+    step; with ``histories`` also the four response histories there, sampled every
+    :data:`HISTORY_INTERVAL`; ``stop_after`` [m] stops the load that far past it."""
     base = slabtrack.load_config(preset="hussein-hunt-2006")
     beam = validation.double_beam(base)
-    setup = validation.choose_setup(beam, speed, element_length, decay=DECAY)
+    setup = validation.choose_setup(beam, speed, element_length, decay=decay)
     setup = replace(setup, time_step=time_step)
+    if stop_after is not None:
+        setup = replace(setup, end=setup.measure + stop_after)
     cfg = validation.moving_load_config(base, setup)
     if histories:
         cfg = cfg.with_updates({"output.sample_interval": HISTORY_INTERVAL})
@@ -121,14 +142,32 @@ def moving_load_run(
     if not res.success:
         raise RuntimeError(f"convergence run failed: {res.message}")
     metrics = res.metrics()  # every-step maxima, as validation.fe_maxima (the load is 1 kN)
-    fe = {q: metrics[f"max_{q}"] for q in QUANTITIES}
-    steps = int(res.dataset.attrs["steps_done"])
-    out = {"fe": fe, "steps": steps, "track_length": setup.track_length}
+    out = {
+        "fe": {q: metrics[f"max_{q}"] for q in QUANTITIES},
+        "steps": int(res.dataset.attrs["steps_done"]),
+        "track_length": setup.track_length,
+    }
     if histories:
         ds = res.dataset
         out["time"] = ds.time.values
         out.update({q: ds[q].values[:, 0] for q in QUANTITIES})
     return out
+
+
+def highest_frequency(element_length: float, speed: float = TIME_SPEED) -> float:
+    """Highest natural frequency [rad/s] of the track mesh (the setup at ``speed``),
+    sqrt of the largest eigenvalue of K x = lambda M x."""
+    import scipy.sparse.linalg as spla
+
+    from slabtrack.track import assemble_track
+
+    base = slabtrack.load_config(preset="hussein-hunt-2006")
+    setup = validation.choose_setup(validation.double_beam(base), speed, element_length)
+    track = assemble_track(validation.moving_load_config(base, setup))
+    lam = spla.eigsh(
+        track.stiffness.tocsc(), k=1, M=track.mass.tocsc(), which="LM", return_eigenvectors=False
+    )
+    return float(np.sqrt(lam[0]))
 
 
 def coupled_history(time_step: float) -> np.ndarray:
@@ -164,21 +203,23 @@ def convergence_jobs() -> list[tuple]:
     """All convergence runs, the longest first."""
     dt_mesh = min(MESH_LENGTHS) / (MESH_STEPS_PER_FINEST_ELEMENT * max(MESH_SPEEDS))
     le, v = TIME_ELEMENT, TIME_SPEED
+    main = (*TIME_DIVISIONS, TIME_REFERENCE_DIVISION)
+    resolved = (*RESOLVED_DIVISIONS, RESOLVED_REFERENCE_DIVISION)
     jobs = [
-        (
-            "moving",
-            ("time", TIME_REFERENCE_DIVISION),
-            (v, le, le / (TIME_REFERENCE_DIVISION * v), True),
-        )
-    ]
-    jobs += [
-        ("moving", (speed, length), (speed, length, dt_mesh if speed else 1e-4))
+        ("moving", (speed, length), (speed, length, dt_mesh if speed else 1e-4, MESH_DECAY))
         for speed in sorted(MESH_SPEEDS, reverse=True)
         for length in sorted(MESH_LENGTHS)
     ]
+    jobs.insert(
+        1, ("moving", ("time", max(main)), (v, le, le / (max(main) * v), TIME_DECAY, True))
+    )
     jobs += [
-        ("moving", ("time", n), (v, le, le / (n * v), True))
-        for n in sorted(TIME_DIVISIONS, reverse=True)
+        ("moving", ("time", n), (v, le, le / (n * v), TIME_DECAY, True))
+        for n in sorted(main, reverse=True)[1:]
+    ]
+    jobs += [
+        ("moving", ("resolved", n), (v, RESOLVED_ELEMENT, le / (n * v), RESOLVED_DECAY, True, 3.0))
+        for n in sorted(resolved, reverse=True)
     ]
     jobs += [("coupled", dt, (dt,)) for dt in (COUPLED_REFERENCE_STEP, *COUPLED_STEPS)]
     return jobs
@@ -210,31 +251,43 @@ def mesh_study(results: dict, beam: analytic.DoubleBeam) -> dict:
     return out
 
 
-def time_study(results: dict, beam: analytic.DoubleBeam) -> dict:
-    """Moving-load time-step study.
-
-    Relative errors [-] of the FE maxima against the reference-step run (time error
-    alone) and against the semi-analytic values (time and mesh error), and the
-    largest difference of each history from the reference run's, relative to the
-    reference history's peak.
-    """
-    dts = np.array([TIME_ELEMENT / (n * TIME_SPEED) for n in TIME_DIVISIONS])
-    fine = results["moving", ("time", TIME_REFERENCE_DIVISION)]
-    ref = analytic.max_response(beam, TIME_SPEED, load=1000.0)
-    runs = [results["moving", ("time", n)] for n in TIME_DIVISIONS]
-    max_err = {q: np.array([r["fe"][q] / fine["fe"][q] - 1 for r in runs]) for q in QUANTITIES}
-    total_err = {q: np.array([r["fe"][q] / ref[q] - 1 for r in runs]) for q in QUANTITIES}
-    hist_err = {q: np.empty(len(runs)) for q in QUANTITIES}
+def history_errors(runs: list[dict], fine: dict) -> dict:
+    """Largest difference of each history from the reference run's, relative to the
+    reference history's peak, at the common sample times."""
+    out = {q: np.empty(len(runs)) for q in QUANTITIES}
     for i, r in enumerate(runs):
         n = min(len(r["time"]), len(fine["time"]))
         if not np.allclose(r["time"][:n], fine["time"][:n], rtol=0, atol=1e-9):
             raise RuntimeError("time-step study: the sample times do not coincide")
         for q in QUANTITIES:
-            peak = np.abs(fine[q][:n]).max()
-            hist_err[q][i] = np.abs(r[q][:n] - fine[q][:n]).max() / peak
+            out[q][i] = np.abs(r[q][:n] - fine[q][:n]).max() / np.abs(fine[q][:n]).max()
+    return out
+
+
+def time_study(results: dict, beam: analytic.DoubleBeam) -> dict:
+    """Moving-load time-step studies.
+
+    Main study: relative errors [-] of the FE maxima against the reference-step run (time
+    error alone) and against the semi-analytic values (time and mesh error), and the
+    history errors (:func:`history_errors`).  Supplement: history errors with
+    :data:`RESOLVED_ELEMENT` elements.
+    """
+    v, le = TIME_SPEED, TIME_ELEMENT
+    dts = np.array([le / (n * v) for n in TIME_DIVISIONS])
+    fine = results["moving", ("time", TIME_REFERENCE_DIVISION)]
+    ref = analytic.max_response(beam, v, load=1000.0)
+    runs = [results["moving", ("time", n)] for n in TIME_DIVISIONS]
+    max_err = {q: np.array([r["fe"][q] / fine["fe"][q] - 1 for r in runs]) for q in QUANTITIES}
+    total_err = {q: np.array([r["fe"][q] / ref[q] - 1 for r in runs]) for q in QUANTITIES}
+    hist_err = history_errors(runs, fine)
+    res_dts = np.array([le / (n * v) for n in RESOLVED_DIVISIONS])
+    res_err = history_errors(
+        [results["moving", ("resolved", n)] for n in RESOLVED_DIVISIONS],
+        results["moving", ("resolved", RESOLVED_REFERENCE_DIVISION)],
+    )
     return {
         "dt": dts,
-        "reference_dt": TIME_ELEMENT / (TIME_REFERENCE_DIVISION * TIME_SPEED),
+        "reference_dt": le / (TIME_REFERENCE_DIVISION * v),
         "max_errors": max_err,
         "total_errors": total_err,
         "history_errors": hist_err,
@@ -243,6 +296,14 @@ def time_study(results: dict, beam: analytic.DoubleBeam) -> dict:
         "history_rates": {q: observed_rate(dts, hist_err[q]) for q in QUANTITIES},
         "history_rates_fine": {q: observed_rate(dts[-3:], hist_err[q][-3:]) for q in QUANTITIES},
         "peak_positions": {q: ref[f"{q}_position"] for q in QUANTITIES},
+        "omega_max": highest_frequency(le),
+        "resolved_dt": res_dts,
+        "resolved_reference_dt": le / (RESOLVED_REFERENCE_DIVISION * v),
+        "resolved_errors": res_err,
+        "resolved_omega_max": highest_frequency(RESOLVED_ELEMENT),
+        "resolved_rates_fine": {
+            q: observed_rate(res_dts[-3:], res_err[q][-3:]) for q in QUANTITIES
+        },
     }
 
 
