@@ -88,10 +88,10 @@ HISTORY_INTERVAL = 1e-3
 RESOLVED_ELEMENT = 1.0
 """Element length of the supplementary time-step study [m]: its highest mode is low enough
 to be resolved by the finer steps."""
-RESOLVED_DIVISIONS = (5, 10, 20, 40, 80, 160, 320)
+RESOLVED_DIVISIONS = (5, 10, 20, 40, 80, 160, 320, 640)
 """Its time steps, dt = TIME_ELEMENT / (n v) (the same values as the main study's, and finer)."""
-RESOLVED_REFERENCE_DIVISION = 1280
-"""Its reference run, dt = TIME_ELEMENT / (1280 v)."""
+RESOLVED_REFERENCE_DIVISION = 2560
+"""Its reference run, dt = TIME_ELEMENT / (2560 v)."""
 RESOLVED_DECAY = 0.1
 """Its setup: the load starts 30 m before the measuring point and stops 3 m past it (time
 error alone: no comparison with the steady state)."""
@@ -154,29 +154,38 @@ def moving_load_run(
     return out
 
 
-def highest_frequency(element_length: float, speed: float = TIME_SPEED) -> float:
-    """Highest natural frequency [rad/s] of the track mesh (the setup at ``speed``),
-    sqrt of the largest eigenvalue of K x = lambda M x."""
+def highest_frequency(cfg: slabtrack.SimulationConfig) -> float:
+    """Highest natural frequency [rad/s] of the track mesh of ``cfg``: the square root of
+    the largest eigenvalue of K x = lambda M x."""
     import scipy.sparse.linalg as spla
 
     from slabtrack.track import assemble_track
 
-    base = slabtrack.load_config(preset="hussein-hunt-2006")
-    setup = validation.choose_setup(validation.double_beam(base), speed, element_length)
-    track = assemble_track(validation.moving_load_config(base, setup))
+    track = assemble_track(cfg)
     lam = spla.eigsh(
         track.stiffness.tocsc(), k=1, M=track.mass.tocsc(), which="LM", return_eigenvectors=False
     )
     return float(np.sqrt(lam[0]))
 
 
+def moving_load_mesh(element_length: float, speed: float = TIME_SPEED) -> float:
+    """:func:`highest_frequency` of the validation setup's mesh."""
+    base = slabtrack.load_config(preset="hussein-hunt-2006")
+    setup = validation.choose_setup(validation.double_beam(base), speed, element_length)
+    return highest_frequency(validation.moving_load_config(base, setup))
+
+
+def coupled_config(time_step: float) -> slabtrack.SimulationConfig:
+    """The coupled run of the time-step study."""
+    return slabtrack.load_config(preset="paper").with_updates(
+        {**COUPLED_UPDATES, "solver.time_step": time_step}
+    )
+
+
 def coupled_history(time_step: float) -> np.ndarray:
     """Mid-track rail deflection history [m] of the coupled run with ``time_step``,
     sampled every 2 ms."""
-    cfg = slabtrack.load_config(preset="paper").with_updates(
-        {**COUPLED_UPDATES, "solver.time_step": time_step}
-    )
-    return slabtrack.simulate(cfg).dataset.rail_deflection.values[:, 0]
+    return slabtrack.simulate(coupled_config(time_step)).dataset.rail_deflection.values[:, 0]
 
 
 def _task(job: tuple) -> tuple:
@@ -281,6 +290,8 @@ def time_study(results: dict, beam: analytic.DoubleBeam) -> dict:
     total_err = {q: np.array([r["fe"][q] / ref[q] - 1 for r in runs]) for q in QUANTITIES}
     hist_err = history_errors(runs, fine)
     res_dts = np.array([le / (n * v) for n in RESOLVED_DIVISIONS])
+    omega_resolved = moving_load_mesh(RESOLVED_ELEMENT)
+    resolved = omega_resolved * res_dts < 1
     res_err = history_errors(
         [results["moving", ("resolved", n)] for n in RESOLVED_DIVISIONS],
         results["moving", ("resolved", RESOLVED_REFERENCE_DIVISION)],
@@ -296,13 +307,16 @@ def time_study(results: dict, beam: analytic.DoubleBeam) -> dict:
         "history_rates": {q: observed_rate(dts, hist_err[q]) for q in QUANTITIES},
         "history_rates_fine": {q: observed_rate(dts[-3:], hist_err[q][-3:]) for q in QUANTITIES},
         "peak_positions": {q: ref[f"{q}_position"] for q in QUANTITIES},
-        "omega_max": highest_frequency(le),
+        "omega_max": moving_load_mesh(le),
         "resolved_dt": res_dts,
         "resolved_reference_dt": le / (RESOLVED_REFERENCE_DIVISION * v),
         "resolved_errors": res_err,
-        "resolved_omega_max": highest_frequency(RESOLVED_ELEMENT),
-        "resolved_rates_fine": {
-            q: observed_rate(res_dts[-3:], res_err[q][-3:]) for q in QUANTITIES
+        "resolved_omega_max": omega_resolved,
+        "resolved_rates_resolved": {
+            q: observed_rate(res_dts[resolved], res_err[q][resolved]) for q in QUANTITIES
+        },
+        "resolved_rates_last": {
+            q: observed_rate(res_dts[-2:], res_err[q][-2:]) for q in QUANTITIES
         },
     }
 
@@ -318,6 +332,7 @@ def coupled_study(results: dict) -> dict:
         "errors": errors,
         "relative": errors / np.abs(ref).max(),
         "peak": float(np.abs(ref).max()),
+        "omega_max": highest_frequency(coupled_config(COUPLED_REFERENCE_STEP)),
         "rate_all": observed_rate(dts, errors),
         "rate_coarse": observed_rate(dts[:3], errors[:3]),
         "rate_fine": observed_rate(dts[-3:], errors[-3:]),
@@ -339,13 +354,23 @@ def _slope_line(ax, x: np.ndarray, y0: float, order: int, label: str) -> None:  
     )
 
 
-def plot_convergence(mesh: dict, timing: dict, coupled: dict, path: Path) -> None:
-    """Three log-log panels: error against l, against dt (moving load), against dt
-    (coupled model), with reference slopes."""
-    from matplotlib.lines import Line2D
+def _log_axes(ax, xlabel: str, ylabel: str, title: str) -> None:  # noqa: ANN001
     from matplotlib.ticker import NullFormatter
 
-    fig, axes = plt.subplots(1, 3, figsize=(15, 5.0), constrained_layout=True)
+    ax.xaxis.set_minor_formatter(NullFormatter())
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3, which="both")
+
+
+def plot_convergence(mesh: dict, timing: dict, coupled: dict, path: Path) -> None:
+    """Four log-log panels: error against l; against dt for the moving load (l = 0.25 m,
+    and l = 1 m); against dt for the coupled model; with reference slopes."""
+    from matplotlib.lines import Line2D
+
+    fig, axes = plt.subplots(2, 2, figsize=(13, 10), constrained_layout=True)
+    axes = axes.ravel()
     colors = dict(zip(QUANTITIES, ("C0", "C1", "C2", "C3"), strict=True))
     quantity_handles = [
         Line2D([], [], color=colors[q], marker="o", label=LABELS[q]) for q in QUANTITIES
@@ -355,32 +380,24 @@ def plot_convergence(mesh: dict, timing: dict, coupled: dict, path: Path) -> Non
     ax = axes[0]
     for speed, style in zip(MESH_SPEEDS, ("o-", "s--"), strict=True):
         for q in QUANTITIES:
-            ax.loglog(
-                le,
-                100 * np.abs(mesh[speed]["errors"][q]),
-                style,
-                color=colors[q],
-                ms=5,
-                mfc="none" if speed else colors[q],
-            )
+            errors = 100 * np.abs(mesh[speed]["errors"][q])
+            ax.loglog(le, errors, style, color=colors[q], ms=5, mfc="none" if speed else None)
     moment_top = max(
-        100 * abs(mesh[s]["errors"][q][0])
-        for s in MESH_SPEEDS
-        for q in ("rail_moment", "slab_moment")
+        100 * abs(mesh[s]["errors"][q][0]) for s in MESH_SPEEDS for q in QUANTITIES[2:]
     )
     _slope_line(ax, le, 1.6 * moment_top, 2, "$l^2$")
     _slope_line(ax, le, 0.4 * 100 * abs(mesh[0.0]["errors"]["slab_deflection"][0]), 4, "$l^4$")
     ax.set_xticks(le, [f"{x:g}" for x in le])
-    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlim(le.min() / 1.3, le.max() * 1.6)
-    ax.set_xlabel("element length l [m]")
-    ax.set_ylabel("|FE max / semi-analytic max − 1| [%]")
-    ax.set_title("mesh: moving 1 kN load, small fixed dt", fontsize=10)
+    _log_axes(
+        ax,
+        "element length l [m]",
+        "|FE max / semi-analytic max − 1| [%]",
+        "(a) mesh: moving 1 kN load, small fixed dt",
+    )
     style_handles = [
         Line2D([], [], color="k", marker="o", ls="-", label=f"v = {MESH_SPEEDS[0]:g} m/s"),
-        Line2D(
-            [], [], color="k", marker="s", ls="--", mfc="none", label=f"v = {MESH_SPEEDS[1]:g} m/s"
-        ),
+        Line2D([], [], color="k", marker="s", ls="--", mfc="none", label="v = 150 m/s"),
     ]
     ax.legend(handles=quantity_handles + style_handles, fontsize=8, loc="lower right")
 
@@ -388,41 +405,56 @@ def plot_convergence(mesh: dict, timing: dict, coupled: dict, path: Path) -> Non
     dts = timing["dt"]
     for q in QUANTITIES:
         ax.loglog(dts, 100 * timing["history_errors"][q], "o-", color=colors[q], ms=5)
-        ax.loglog(dts, 100 * np.abs(timing["max_errors"][q]), "x:", color=colors[q], ms=5, lw=0.8)
+        ax.loglog(dts, 100 * np.abs(timing["max_errors"][q]), "x:", color=colors[q], lw=0.8)
     top = max(100 * timing["history_errors"][q][0] for q in QUANTITIES)
     _slope_line(ax, dts, 1.6 * top, 2, "$dt^2$")
-    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlim(dts.min() / 1.3, dts.max() * 1.8)
-    ax.set_xlabel("time step dt [s]")
-    ax.set_ylabel(f"error against dt = {timing['reference_dt']:.3g} s [%]")
-    ax.set_title(
-        f"time step: moving load, v = {TIME_SPEED:g} m/s, l = {TIME_ELEMENT:g} m", fontsize=10
+    _log_axes(
+        ax,
+        "time step dt [s]",
+        f"error against dt = {timing['reference_dt']:.3g} s [%]",
+        f"(b) time step: moving load, v = {TIME_SPEED:g} m/s, l = {TIME_ELEMENT:g} m "
+        f"(ω_max dt ≥ {timing['omega_max'] * dts.min():.0f})",
     )
     style_handles = [
         Line2D([], [], color="k", marker="o", ls="-", label="history: max |diff| / peak"),
         Line2D([], [], color="k", marker="x", ls=":", lw=0.8, label="every-step maximum"),
     ]
-    ax.legend(handles=quantity_handles + style_handles, fontsize=8, loc="lower right")
+    ax.legend(handles=quantity_handles + style_handles, fontsize=8, loc="best")
 
     ax = axes[2]
-    ax.loglog(
-        coupled["dt"],
-        100 * coupled["relative"],
-        "o-",
-        color="C4",
-        ms=5,
-        label="mid-track rail deflection history",
+    dts = timing["resolved_dt"]
+    for q in QUANTITIES:
+        ax.loglog(dts, 100 * timing["resolved_errors"][q], "o-", color=colors[q], ms=5)
+    top = max(100 * timing["resolved_errors"][q][-1] for q in QUANTITIES)
+    _slope_line(ax, dts[-4:][::-1], 2.5 * top, 2, "$dt^2$")
+    resolved = 1 / timing["resolved_omega_max"]
+    ax.axvline(resolved, color="0.5", lw=0.8, ls="--")
+    ax.annotate(" dt = 1/ω_max", (resolved, 0.98), xycoords=("data", "axes fraction"),
+                va="top", fontsize=8, color="0.35")  # fmt: skip
+    ax.set_xlim(dts.min() / 1.3, dts.max() * 1.8)
+    _log_axes(
+        ax,
+        "time step dt [s]",
+        f"history error against dt = {timing['resolved_reference_dt']:.3g} s [%]",
+        f"(c) time step: moving load, v = {TIME_SPEED:g} m/s, l = {RESOLVED_ELEMENT:g} m "
+        "(short track)",
     )
+    ax.legend(handles=quantity_handles, fontsize=8, loc="lower right")
+
+    ax = axes[3]
+    ax.loglog(coupled["dt"], 100 * coupled["relative"], "o-", color="C4", ms=5,
+              label="mid-track rail deflection history")  # fmt: skip
     _slope_line(ax, coupled["dt"], 1.6 * 100 * coupled["relative"][0], 2, "$dt^2$")
-    ax.xaxis.set_minor_formatter(NullFormatter())
     ax.set_xlim(coupled["dt"].min() / 1.3, coupled["dt"].max() * 1.8)
-    ax.set_xlabel("time step dt [s]")
-    ax.set_ylabel(f"error against dt = {COUPLED_REFERENCE_STEP:g} s [%]")
-    ax.set_title("time step: coupled vehicle at 80 km/h, harmonic irregularity", fontsize=10)
+    _log_axes(
+        ax,
+        "time step dt [s]",
+        f"history error against dt = {COUPLED_REFERENCE_STEP:g} s [%]",
+        "(d) time step: coupled vehicle at 80 km/h, harmonic irregularity",
+    )
     ax.legend(fontsize=8, loc="lower right")
-    for ax in axes:
-        ax.grid(alpha=0.3, which="both")
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=100)
     plt.close(fig)
 
 
@@ -516,37 +548,57 @@ def mesh_markdown(mesh: dict) -> str:
     return "\n\n".join(parts)
 
 
-def time_markdown(timing: dict, coupled: dict) -> tuple[str, str, str]:
-    """The moving-load time-step tables (maxima, histories) and the coupled one."""
-    rows_max, rows_hist = [], []
-    for i, (n, dt) in enumerate(zip(TIME_DIVISIONS, timing["dt"], strict=True)):
-        label = f"l/({n} v) = {dt:.4g}"
-        rows_max.append(
-            [label]
-            + [_pct(timing["max_errors"][q][i]) for q in QUANTITIES]
-            + [_pct(timing["total_errors"]["rail_deflection"][i])]
-        )
-        rows_hist.append(
-            [label] + [f"{100 * timing['history_errors'][q][i]:.3e} %" for q in QUANTITIES]
-        )
-    rows_max.append(["rate"] + [f"{timing['max_rates'][q]:.2f}" for q in QUANTITIES] + [""])
-    rows_hist.append(
-        ["**rate, all dt**"] + [f"**{timing['history_rates'][q]:.2f}**" for q in QUANTITIES]
+def _history_table(dts: np.ndarray, labels: list[str], errors: dict, omega: float,
+                   rate_rows: list[tuple[str, dict]]) -> str:  # fmt: skip
+    rows = [
+        [label, f"{omega * dt:.3g}"] + [f"{100 * errors[q][i]:.3e} %" for q in QUANTITIES]
+        for i, (label, dt) in enumerate(zip(labels, dts, strict=True))
+    ]
+    rows += [[name, ""] + [f"{rates[q]:.2f}" for q in QUANTITIES] for name, rates in rate_rows]
+    return _md_table(["dt [s]", "ω_max dt"] + [LABELS[q] for q in QUANTITIES], rows)
+
+
+def time_markdown(timing: dict, coupled: dict) -> dict[str, str]:
+    """The time-step tables: histories and maxima of the main study, histories of the
+    supplement, and the coupled model."""
+    labels = [f"l/({n} v) = {dt:.4g}" for n, dt in zip(TIME_DIVISIONS, timing["dt"], strict=True)]
+    hist = _history_table(
+        timing["dt"],
+        labels,
+        timing["history_errors"],
+        timing["omega_max"],
+        [
+            ("rate, all dt", timing["history_rates"]),
+            ("rate, 3 finest", timing["history_rates_fine"]),
+        ],
     )
-    rows_hist.append(
-        ["rate, three finest"] + [f"{timing['history_rates_fine'][q]:.2f}" for q in QUANTITIES]
+    resolved = _history_table(
+        timing["resolved_dt"],
+        [f"{dt:.4g}" for dt in timing["resolved_dt"]],
+        timing["resolved_errors"],
+        timing["resolved_omega_max"],
+        [
+            ("rate, ω_max dt < 1", timing["resolved_rates_resolved"]),
+            ("rate, finest pair", timing["resolved_rates_last"]),
+        ],
     )
-    t_max = _md_table(
-        ["dt [s]"] + [LABELS[q] for q in QUANTITIES] + ["rail deflection vs semi-analytic"],
-        rows_max,
+    rows = [
+        [label]
+        + [_pct(timing["max_errors"][q][i]) for q in QUANTITIES]
+        + [_pct(timing["total_errors"]["rail_deflection"][i])]
+        for i, label in enumerate(labels)
+    ]
+    rows.append(["rate"] + [f"{timing['max_rates'][q]:.2f}" for q in QUANTITIES] + [""])
+    maxima = _md_table(
+        ["dt [s]"] + [LABELS[q] for q in QUANTITIES] + ["rail deflection vs semi-analytic"], rows
     )
-    t_hist = _md_table(["dt [s]"] + [LABELS[q] for q in QUANTITIES], rows_hist)
     rows = [
         [f"{dt:.5g}", f"{e * 1e9:.4g}", f"{100 * r:.3e} %"]
         for dt, e, r in zip(coupled["dt"], coupled["errors"], coupled["relative"], strict=True)
     ]
-    t_coupled = _md_table(["dt [s]", "max abs difference [nm]", "relative to peak"], rows)
-    return t_max, t_hist, t_coupled
+    coupled_table = _md_table(["dt [s]", "max abs difference [nm]", "relative to peak"], rows)
+    return {"hist_table": hist, "resolved_table": resolved, "max_table": maxima,
+            "coupled_table": coupled_table}  # fmt: skip
 
 
 def write_markdown(
@@ -560,12 +612,14 @@ def write_markdown(
 ) -> None:
     """Assemble docs/validation.md from the measured numbers."""
     t1, t2 = table1_markdown(frame)
-    t_max, t_hist, t_coupled = time_markdown(timing, coupled)
+    tables = time_markdown(timing, coupled)
     worst = summary["worst_fe_error_percent"]
     checks = summary["checks"]
     sv, sp, hl = checks["standing_vehicle"], checks["superposition_80kmh"], checks["harmonic_10Hz"]
     static, moving = mesh[MESH_SPEEDS[0]], mesh[MESH_SPEEDS[1]]
     i_mesh_dt = int(np.argmin(np.abs(timing["dt"] - seconds["mesh_dt"])))
+    t1_row = frame.set_index("speed_m_s").loc[MESH_SPEEDS[1]]
+    beam = validation.double_beam(slabtrack.load_config(preset="hussein-hunt-2006"))
     text = TEMPLATE.format(
         table1=t1,
         table1_errors=t2,
@@ -582,7 +636,7 @@ def write_markdown(
         sp_slab=sp["slab_deflection"]["error_percent"],
         sp_hist=sp["rail_deflection"]["max_history_difference_percent_of_peak"],
         hl_err=hl["max_difference_percent_of_peak"],
-        decay=DECAY,
+        decay=MESH_DECAY,
         mesh_tables=mesh_markdown(mesh),
         mesh_dt=seconds["mesh_dt"],
         lengths=", ".join(f"{le:g}" for le in MESH_LENGTHS),
@@ -598,15 +652,28 @@ def write_markdown(
         d_m=moving["rates"]["rail_moment"],
         d_n=moving["rates"]["slab_moment"],
         d_w_last=_pct(moving["errors"]["rail_deflection"][-1]),
+        rail_length=(4 * beam.rail_bending_stiffness / beam.pad_stiffness) ** 0.25,
+        slab_t1=f"{t1_row['fe_error_slab_deflection_percent']:+.2e}",
+        slab_mesh=_pct(moving["errors"]["slab_deflection"][MESH_LENGTHS.index(0.25)]),
         d_s_last=_pct(moving["errors"]["slab_deflection"][-1]),
         s_w_last=_pct(static["errors"]["rail_deflection"][-1]),
         s_s_last=_pct(static["errors"]["slab_deflection"][-1]),
         w_max_time=_pct(timing["max_errors"]["rail_deflection"][i_mesh_dt]),
         w_peak_mm=-1e3 * timing["peak_positions"]["rail_deflection"],
         ws_peak_mm=-1e3 * timing["peak_positions"]["slab_deflection"],
-        max_table=t_max,
-        hist_table=t_hist,
-        coupled_table=t_coupled,
+        **tables,
+        omega=timing["omega_max"],
+        omega_dt_min=timing["omega_max"] * timing["dt"].min(),
+        omega_dt_max=timing["omega_max"] * timing["dt"].max(),
+        r_le=RESOLVED_ELEMENT,
+        r_omega=timing["resolved_omega_max"],
+        r_ref=timing["resolved_reference_dt"],
+        r_decay=RESOLVED_DECAY,
+        r_rates=", ".join(
+            f"{LABELS[q]} {timing['resolved_rates_resolved'][q]:.2f}" for q in QUANTITIES
+        ),
+        r_dt_resolved=1 / timing["omega_max"],
+        slab_rate=timing["history_rates"]["slab_deflection"],
         t_speed=TIME_SPEED,
         t_le=TIME_ELEMENT,
         t_ref=timing["reference_dt"],
@@ -619,6 +686,11 @@ def write_markdown(
         c_ref=COUPLED_REFERENCE_STEP,
         c_peak=coupled["peak"] * 1e3,
         c_all=coupled["rate_all"],
+        c_omega=coupled["omega_max"],
+        c_wdt_max=coupled["omega_max"] * coupled["dt"].max(),
+        c_wdt_min=coupled["omega_max"] * coupled["dt"].min(),
+        c_worst=100 * coupled["relative"][0],
+        c_dt_coarse=coupled["dt"][0],
         c_coarse=coupled["rate_coarse"],
         c_fine=coupled["rate_fine"],
         s_val=seconds["validation"],
@@ -689,63 +761,91 @@ semi-analytic history to {hl_err:.4f} % of its peak.
 
 ![Convergence: error against element length and time step](convergence.png)
 
-All convergence runs use `choose_setup(..., decay={decay:g})`: at the {decay:g} level the
-remaining start-up transient is below the errors measured (with the default 1e-3 it showed
-as a floor of about 2e-3 % in the slab deflection at 150 m/s).
+The mesh study uses `choose_setup(..., decay={decay:g})`: the load starts farther from the
+measuring point than in Table 1 (decay 1e-3), so that the start-up transient is far below
+the mesh errors. The time-step study uses the Table 1 setup: the transient is nearly the same
+in all its runs and cancels in their differences.
 
 ### Element length
 
 Element lengths l = {lengths} m; the time step is the same for all of them,
 dt = l_min/({mesh_n} v) = {mesh_dt:.3g} s at 150 m/s, so that the load moves 1/{mesh_n} of
-the finest element per step and lands on the measuring node. Relative error of the FE
-maximum against the semi-analytic maximum:
+the finest element per step and is on the measuring node at one of the steps. Relative error
+of the FE maximum against the semi-analytic maximum:
 
 {mesh_tables}
 
-**Static (v = 0): deflections converge at {s_w:.2f} (rail) and {s_s:.2f} (slab), moments at
-{s_m:.2f} (rail) and {s_n:.2f} (slab)**, the theoretical rates: the Hermite cubic (Galerkin)
-solution of a beam on an elastic layer is accurate to O(l⁴) at the nodes, while its
-curvature is linear in each element and the mean of the two element-end curvatures at a
-node is accurate to O(l²). The moments are the least accurate quantity by far (−EI w'' under
-the load has a kink that a piecewise linear curvature cannot follow): the rail moment needs
-l ≈ 0.25 m for 1 % (the rail's decay length (4 EI1/k1)^(1/4) is 1.4 m).
+**Static (v = 0): the deflections converge at {s_w:.2f} (rail) and {s_s:.2f} (slab), the
+moments at {s_m:.2f} (rail) and {s_n:.2f} (slab)**, close to the theoretical rates: the
+Hermite cubic (Galerkin) solution of a beam on an elastic layer is accurate to O(l⁴) at the
+nodes, while its curvature is linear in each element and the mean of the two element-end
+curvatures at a node is accurate to O(l²). The moments are by far the least accurate
+quantity: under the load −EI w'' has a kink that a piecewise linear curvature rounds off
+(the rail moment is underestimated), and the rail's decay length (4 EI1/k1)^(1/4) is only
+{rail_length:.2g} m, so the rail moment needs l = 0.25 m for about 1 %.
 
-**At v = 150 m/s** the moments converge as in statics ({d_m:.2f}, {d_n:.2f}); the rail
-deflection at {d_w:.2f} over l = 1 .. 0.25 m ({d_w_all:.2f} over all four), the slab
-deflection at {d_s:.2f} over l = 1 .. 0.25 m ({d_s_all:.2f} over all four). The deflections
-depart from O(l⁴) because at l ≤ 0.25 m their mesh errors (static: {s_w_last} rail,
-{s_s_last} slab at l = 0.125 m) fall to the level of two errors that do not depend on l:
-the time step ({w_max_time} in the rail-deflection maximum at dt = {mesh_dt:.3g} s, measured
-in the time-step study below: the peak of the rail deflection at a node occurs when the
-load is {w_peak_mm:.1f} mm past it, between two time steps) and the finite track (start-up
-transient and end reflections, of order 1e-5 % with decay = {decay:g}). At l = 0.125 m the
-measured errors are {d_w_last} (rail) and {d_s_last} (slab); the deflection rates over the
-finest pair are therefore not mesh rates.
+**At v = 150 m/s** the moments converge as in statics ({d_m:.2f} rail, {d_n:.2f} slab). The
+deflections start at about O(l⁴) and then flatten: over l = 1 .. 0.25 m the rail deflection
+converges at {d_w:.2f} and the slab deflection at {d_s:.2f} ({d_w_all:.2f} and {d_s_all:.2f}
+over all four lengths). At the finest meshes their mesh errors (static, l = 0.125 m:
+{s_w_last} rail, {s_s_last} slab) fall below two errors that do not depend on l:
+
+- the time step. At the mesh study's dt the rail-deflection maximum has a time error of
+  {w_max_time} (time-step study below, l = 0.25 m; the load is on a node at a step for every
+  l, and the rail deflection at a node peaks when the load is {w_peak_mm:.1f} mm past it,
+  so the peak falls at the same place between two steps for every l). That is the size of
+  the whole l = 0.125 m error, {d_w_last}.
+- the finite track: the remaining start-up transient and the waves reflected at its ends.
+  The slab-deflection maximum at l = 0.25 m has an error of {slab_t1} % with Table 1's setup
+  (decay 1e-3, dt = l/(20 v)) and {slab_mesh} with decay = {decay:g}; the l = 0.125 m
+  error, {d_s_last}, is of the size of that floor.
+
+The deflection rates at 150 m/s between the finest two meshes are therefore not mesh rates.
 
 ### Time step
 
-Moving load at v = {t_speed:g} m/s, l = {t_le:g} m, dt = l/(n v), against the run with
-dt = l/({t_ref_n} v) = {t_ref:.3g} s (the time error alone). The response histories at the
-measuring point, sampled every {t_interval:g} ms (common to all runs), largest difference
-relative to the reference history's peak:
+Moving load at v = {t_speed:g} m/s on the Table 1 setup with l = {t_le:g} m, dt = l/(n v),
+against the run with dt = l/({t_ref_n} v) = {t_ref:.3g} s (the time error alone). The
+response histories at the measuring point, sampled every {t_interval:g} ms (common to all
+runs), largest difference relative to the reference history's peak; ω_max = {omega:.3g} rad/s
+is the highest natural frequency of the l = {t_le:g} m mesh (largest eigenvalue of
+K x = ω² M x):
 
 {hist_table}
 
-**Newmark's average acceleration method converges at second order** in the histories:
-{h_rates} (over the three finest steps {h_rates_fine}).
+Newmark's average-acceleration rule is second order, but only once the step resolves the
+motion it integrates. The moving load excites the highest modes of the mesh: its load
+vector (the Hermite shape functions at the load point) has a jump in its second time
+derivative each time the load crosses a node. Over the steps above ω_max dt =
+{omega_dt_max:.0f} .. {omega_dt_min:.0f}, so these modes are not resolved, and the quantities
+they affect most converge more slowly than dt²: the rail moment (the curvature weights the
+short waves most), then the rail deflection and the slab moment. The slab deflection, a
+smooth response, converges at {slab_rate:.2f}. With l = {t_le:g} m the asymptotic range
+would need dt < 1/ω_max = {r_dt_resolved:.2g} s. The errors in that range are nevertheless
+small (at l/(20 v), the Table 1 setting, at most a few hundredths of a per cent of the peak).
 
-The every-step maxima (the quantity of the tables above) against the reference run's, and
-the rail deflection maximum against the semi-analytic value (time and mesh error):
+The same steps with l = {r_le:g} m elements (ω_max = {r_omega:.3g} rad/s), on a shorter track
+(`choose_setup(decay={r_decay:g})`, the load stopping 3 m past the measuring point; the time
+error alone), against dt = {r_ref:.3g} s:
+
+{resolved_table}
+
+Once ω_max dt < 1 the histories converge at second order or close to it (three finest steps:
+{r_rates}).
+
+The every-step maxima (the quantity of the tables above) against the reference run's
+(l = {t_le:g} m), and the rail deflection maximum against the semi-analytic value (time and
+mesh error):
 
 {max_table}
 
-The time error of a maximum is not a clean power of dt, and the fitted rates above mean
-little: besides Newmark's O(dt²) error it contains the error of taking the maximum over
-discrete steps, which depends on where the true peak falls between two steps (the rail
-deflection at a node peaks when the load is {w_peak_mm:.1f} mm past it, the slab deflection
-{ws_peak_mm:.1f} mm; the load moves v dt = l/n per step). That error is bounded by
-O((v dt)²) but not monotone in dt. All of it is small: at l/(20 v), the Table 1 setting, the
-time error of every maximum is far below its mesh error at l = {t_le:g} m ({t_mesh}).
+The time error of a maximum is not a clean power of dt and the rates fitted to it mean
+little: besides the error of the history it contains the error of taking the maximum over
+discrete steps, which depends on where the true peak falls between two steps (at a node the
+rail deflection peaks when the load is {w_peak_mm:.1f} mm past it, the slab deflection
+{ws_peak_mm:.1f} mm past it, and the load moves v dt = l/n per step), bounded by O((v dt)²)
+but not monotone in dt. At every step studied it is far below the mesh error at
+l = {t_le:g} m ({t_mesh}).
 
 **Coupled vehicle–track model.** The paper preset on a 40 m track, the Manchester vehicle at
 80 km/h over a harmonic irregularity of amplitude 0.1 mm and wavelength 0.9 m, 0.03 s from
@@ -756,10 +856,11 @@ dt = {c_steps} s:
 {coupled_table}
 
 Observed rate {c_all:.2f} over all four steps ({c_coarse:.2f} over the three coarsest,
-{c_fine:.2f} over the three finest), a little below 2: the wheel crosses element nodes,
-where the Hermite curvature of the rail (and so the contact stiffness seen by the wheel)
-jumps, which makes the forcing of the coupled system less smooth in time than Newmark's
-O(dt²) estimate assumes.
+{c_fine:.2f} over the three finest), a little below 2. As with the moving load, the wheels
+crossing element nodes excite the highest modes of the mesh (here ω_max = {c_omega:.3g} rad/s,
+0.5 m elements), and over these steps ω_max dt = {c_wdt_max:.2g} .. {c_wdt_min:.2g}: the
+coarser steps do not resolve them. The errors are tiny: {c_worst:.1e} % of the peak at
+dt = {c_dt_coarse:g} s.
 
 ## Regenerate
 

@@ -206,6 +206,20 @@ class Simulation:
         self.kernel = run_steps if cfg.solver.backend == "numba" else run_steps.py_func
         self.rail_el = np.where(track.rail_element_dofs < 0, n, track.rail_element_dofs)
         self.slab_el = np.where(track.slab_dofs < 0, n, track.slab_dofs)
+        self.track_tuple = (
+            dt, self.newmark, self.factor, self.m_full, self.c_full, self.rail_el,
+            self.slab_el, track.element_length, cfg.vehicle.speed,
+            cfg.solver.displacement_limit,
+        )  # fmt: skip
+        self.state = (self.u, self.v, self.a, self.z, self.zd, self.zdd)
+        self.vehicle_tuple = (self.veh_kinv, self.veh_m, self.veh_c, self.veh_k, self.veh_w,
+                              self.wheel_local)  # fmt: skip
+        self.loads_tuple = (self.load_x0, self.loads, 2 * np.pi * cfg.vehicle.load_frequency)
+        self.recorder = (
+            self.probe_idx, self.probe_w, self.found_k, self.found_c, self.every,
+            self.out_probe, self.out_found, self.out_force, self.out_z, self.out_zdd,
+            self.envelope, self.ext_probe, self.ext_force, self.ext_found,
+        )  # fmt: skip
         self.steps_done = 0
         self.status, self.message = "complete", ""
         self.solver_time = 0.0
@@ -251,18 +265,12 @@ class Simulation:
             return True
         cfg = self.cfg
         started = time.perf_counter()
+        r = self.irregularity_under_wheels(self.steps_done, count)
+        wheels = (self.wheel_x0, r, self.coefficient, self.tolerance,
+                  cfg.solver.max_iterations, self.delta)  # fmt: skip
         code, steps, _ = self.kernel(
-            self.steps_done, count, self.dt, self.newmark, self.factor, self.m_full,
-            self.c_full, self.u, self.v, self.a, self.rail_el, self.slab_el,
-            self.track.element_length, cfg.vehicle.speed, self.wheel_x0,
-            self.irregularity_under_wheels(self.steps_done, count), self.coefficient,
-            self.tolerance, cfg.solver.max_iterations, self.delta, self.veh_kinv, self.veh_m,
-            self.veh_c, self.veh_k, self.veh_w, self.wheel_local, self.z, self.zd, self.zdd,
-            self.load_x0, self.loads, 2 * np.pi * cfg.vehicle.load_frequency,
-            self.probe_idx, self.probe_w, self.found_k, self.found_c, self.every,
-            self.out_probe, self.out_found, self.out_force, self.out_z, self.out_zdd,
-            self.envelope, self.ext_probe, self.ext_force, self.ext_found, self.counters,
-            cfg.solver.displacement_limit,
+            self.steps_done, count, self.track_tuple, self.state, wheels, self.vehicle_tuple,
+            self.loads_tuple, self.recorder, self.counters,
         )  # fmt: skip
         self.solver_time += time.perf_counter() - started
         self.steps_done += steps

@@ -163,35 +163,16 @@ def _update_envelope(values, env, row):  # noqa: ANN001, ANN202
 
 
 @njit(cache=True)
-def record_state(  # noqa: PLR0913
-    u,
-    v,
-    a,
-    z,
-    zdd,
-    probe_idx,
-    probe_w,
-    found_k,
-    found_c,
-    force,
-    n,
-    sample,
-    out_probe,
-    out_found,
-    out_force,
-    out_z,
-    out_zdd,
-    rail_el,
-    slab_el,
-    length,
-    curv,
-    env,
-    ext_probe,
-    ext_force,
-    ext_found,
-    sampled,
-):  # noqa: ANN001, ANN201
-    """Envelopes and extremes every step; a stored sample when ``sampled``."""
+def record_state(state, force, recorder, rail_el, slab_el, length, curv, sample, sampled):  # noqa: ANN001, ANN201
+    """Envelopes and extremes every step; a stored sample when ``sampled``.
+
+    ``state = (u, v, a, z, zd, zdd)``; ``recorder`` is the tuple built by
+    :func:`slabtrack.solver.driver.Simulation` (probes, foundation vectors, outputs).
+    """
+    u, v, a, z, _, zdd = state
+    (probe_idx, probe_w, found_k, found_c, _, out_probe, out_found, out_force, out_z,
+     out_zdd, env, ext_probe, ext_force, ext_found) = recorder  # fmt: skip
+    n = found_k.shape[0] - 1
     n_probe = probe_idx.shape[0]
     for p in range(n_probe):
         su = 0.0
@@ -242,62 +223,28 @@ def record_state(  # noqa: PLR0913
 
 
 @njit(cache=True)
-def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
-    first_step,
-    n_steps,
-    dt,
-    nm,
-    factor,
-    m_full,
-    c_full,
-    u,
-    v,
-    a,
-    rail_el,
-    slab_el,
-    length,
-    speed,
-    wheel_x0,
-    irregularity,
-    coef,
-    tol,
-    max_iter,
-    delta,
-    veh_kinv,
-    veh_m,
-    veh_c,
-    veh_k,
-    veh_w,
-    wheel_local,
-    z,
-    zd,
-    zdd,
-    load_x0,
-    load_p,
-    load_omega,
-    probe_idx,
-    probe_w,
-    found_k,
-    found_c,
-    sample_every,
-    out_probe,
-    out_found,
-    out_force,
-    out_z,
-    out_zdd,
-    env,
-    ext_probe,
-    ext_force,
-    ext_found,
-    counters,
-    limit,
-):  # noqa: ANN001, ANN201
+def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorder, counters):  # noqa: ANN001, ANN201
     """Advance the coupled system ``n_steps`` steps from global step ``first_step``.
 
-    Newmark constants ``nm = (a1, a2, a3, a4, a5, a6)``.  Arrays are updated in
-    place; returns ``(status, steps_done, wheel)`` with status OK,
-    NEWTON_FAILED, NOT_FINITE or EXPLODED (a displacement beyond ``limit``).
+    The arguments are tuples assembled by :class:`slabtrack.solver.driver.Simulation`:
+
+    - ``track = (dt, nm, factor, m_full, c_full, rail_el, slab_el, length, speed, limit)``
+      with the Newmark constants ``nm = (a1, .., a6)``;
+    - ``state = (u, v, a, z, zd, zdd)``, updated in place;
+    - ``wheels = (wheel_x0, irregularity, coef, tol, max_iter, delta)``;
+    - ``vehicle = (kinv, m, c, k, w, wheel_local)`` of one vehicle (all alike);
+    - ``loads = (load_x0, load_p, load_omega)``;
+    - ``recorder`` = probes, foundation vectors, sampling interval and outputs.
+
+    Returns ``(status, steps_done, 0)`` with status OK, NEWTON_FAILED, NOT_FINITE or
+    EXPLODED (a displacement beyond ``limit``).
     """
+    dt, nm, factor, m_full, c_full, rail_el, slab_el, length, speed, limit = track
+    u, v, a, z, zd, zdd = state
+    wheel_x0, irregularity, coef, tol, max_iter, delta = wheels
+    veh_kinv, veh_m, veh_c, veh_k, veh_w, wheel_local = vehicle
+    load_x0, load_p, load_omega = loads
+    sample_every = recorder[4]
     a1, a2, a3, a4, a5, a6 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
     n = factor.shape[0]
     n_el = rail_el.shape[0]
@@ -327,34 +274,7 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
         d = delta[k]
         force[k] = coef * d * math.sqrt(d) if d > 0.0 else 0.0
     if first_step == 0:
-        record_state(
-            u,
-            v,
-            a,
-            z,
-            zdd,
-            probe_idx,
-            probe_w,
-            found_k,
-            found_c,
-            force,
-            n,
-            0,
-            out_probe,
-            out_found,
-            out_force,
-            out_z,
-            out_zdd,
-            rail_el,
-            slab_el,
-            length,
-            curv,
-            env,
-            ext_probe,
-            ext_force,
-            ext_found,
-            True,
-        )
+        record_state(state, force, recorder, rail_el, slab_el, length, curv, 0, True)
     for step in range(first_step, first_step + n_steps):
         t = (step + 1) * dt
         local = step - first_step
@@ -473,31 +393,14 @@ def run_steps(  # noqa: PLR0913, PLR0912, PLR0915
             return EXPLODED, local, 0
         done = step + 1
         record_state(
-            u,
-            v,
-            a,
-            z,
-            zdd,
-            probe_idx,
-            probe_w,
-            found_k,
-            found_c,
+            state,
             force,
-            n,
-            done // sample_every,
-            out_probe,
-            out_found,
-            out_force,
-            out_z,
-            out_zdd,
+            recorder,
             rail_el,
             slab_el,
             length,
             curv,
-            env,
-            ext_probe,
-            ext_force,
-            ext_found,
+            done // sample_every,
             done % sample_every == 0,
         )
     return OK, n_steps, 0
