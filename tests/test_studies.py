@@ -117,7 +117,9 @@ def test_killed_sweep_resumes_to_the_same_table(tmp_path):
     """Kill -9 the CLI (and its workers) once some cases are written; the re-run
     computes only the rest, and the table equals an uninterrupted run's
     (all columns but wall_time)."""
-    study_file = _write(tmp_path)
+    longer = STUDY.replace('"solver.duration" = 0.05', '"solver.duration" = 0.2')
+    study_file = _write(tmp_path, longer + '"vehicle.speed" = ["60 km/h", "80 km/h"]\n')
+    n_cases = 16
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     cmd = [sys.executable, "-m", "slabtrack.cli", "sweep", str(study_file), "-w", "2", "-q"]
     killed = tmp_path / "killed"
@@ -137,12 +139,12 @@ def test_killed_sweep_resumes_to_the_same_table(tmp_path):
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     n_before = len(list(cases.glob("*.json")))
-    assert 3 <= n_before < 8, n_before
+    assert 3 <= n_before < n_cases, n_before
     for record in cases.glob("*.json"):
         json.loads(record.read_text())  # every record on disk is complete (atomic)
     subprocess.run([*cmd, "--out", str(killed)], env=env, check=True,
                    stdout=subprocess.DEVNULL)  # fmt: skip
-    assert len(list(cases.glob("*.json"))) == 8
+    assert len(list(cases.glob("*.json"))) == n_cases
     full = tmp_path / "full"
     subprocess.run([*cmd, "--out", str(full)], env=env, check=True, stdout=subprocess.DEVNULL)
     pd.testing.assert_frame_equal(_table(killed), _table(full))
