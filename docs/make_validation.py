@@ -292,9 +292,9 @@ def time_study(results: dict, beam: analytic.DoubleBeam) -> dict:
     res_dts = np.array([le / (n * v) for n in RESOLVED_DIVISIONS])
     omega_resolved = moving_load_mesh(RESOLVED_ELEMENT)
     resolved = omega_resolved * res_dts < 1
+    res_fine = results["moving", ("resolved", RESOLVED_REFERENCE_DIVISION)]
     res_err = history_errors(
-        [results["moving", ("resolved", n)] for n in RESOLVED_DIVISIONS],
-        results["moving", ("resolved", RESOLVED_REFERENCE_DIVISION)],
+        [results["moving", ("resolved", n)] for n in RESOLVED_DIVISIONS], res_fine
     )
     return {
         "dt": dts,
@@ -312,6 +312,7 @@ def time_study(results: dict, beam: analytic.DoubleBeam) -> dict:
         "resolved_reference_dt": le / (RESOLVED_REFERENCE_DIVISION * v),
         "resolved_errors": res_err,
         "resolved_omega_max": omega_resolved,
+        "resolved_peaks": {q: float(np.abs(res_fine[q]).max()) for q in QUANTITIES},
         "resolved_rates_resolved": {
             q: observed_rate(res_dts[resolved], res_err[q][resolved]) for q in QUANTITIES
         },
@@ -669,11 +670,18 @@ def write_markdown(
         r_omega=timing["resolved_omega_max"],
         r_ref=timing["resolved_reference_dt"],
         r_decay=RESOLVED_DECAY,
-        r_rates=", ".join(
-            f"{LABELS[q]} {timing['resolved_rates_resolved'][q]:.2f}" for q in QUANTITIES
-        ),
+        r_w=timing["resolved_rates_resolved"]["rail_deflection"],
+        r_m=timing["resolved_rates_resolved"]["rail_moment"],
+        r_n=timing["resolved_rates_resolved"]["slab_moment"],
+        r_n_last=timing["resolved_rates_last"]["slab_moment"],
+        r_s_dt=timing["resolved_dt"][-2],
+        r_s_floor=100 * timing["resolved_errors"]["slab_deflection"][-1],
+        r_s_abs=timing["resolved_errors"]["slab_deflection"][-1]
+        * timing["resolved_peaks"]["slab_deflection"],
         r_dt_resolved=1 / timing["omega_max"],
         slab_rate=timing["history_rates"]["slab_deflection"],
+        t1_hist=100
+        * max(timing["history_errors"][q][TIME_DIVISIONS.index(20)] for q in QUANTITIES),
         t_speed=TIME_SPEED,
         t_le=TIME_ELEMENT,
         t_ref=timing["reference_dt"],
@@ -821,8 +829,8 @@ derivative each time the load crosses a node. Over the steps above ω_max dt =
 they affect most converge more slowly than dt²: the rail moment (the curvature weights the
 short waves most), then the rail deflection and the slab moment. The slab deflection, a
 smooth response, converges at {slab_rate:.2f}. With l = {t_le:g} m the asymptotic range
-would need dt < 1/ω_max = {r_dt_resolved:.2g} s. The errors in that range are nevertheless
-small (at l/(20 v), the Table 1 setting, at most a few hundredths of a per cent of the peak).
+would need dt < 1/ω_max = {r_dt_resolved:.2g} s. The errors are small all the same: at
+l/(20 v), the Table 1 setting, at most {t1_hist:.2g} % of the peak.
 
 The same steps with l = {r_le:g} m elements (ω_max = {r_omega:.3g} rad/s), on a shorter track
 (`choose_setup(decay={r_decay:g})`, the load stopping 3 m past the measuring point; the time
@@ -830,8 +838,13 @@ error alone), against dt = {r_ref:.3g} s:
 
 {resolved_table}
 
-Once ω_max dt < 1 the histories converge at second order or close to it (three finest steps:
-{r_rates}).
+Once ω_max dt < 1 the rail deflection and the rail moment converge at second order
+({r_w:.2f} and {r_m:.2f} over the steps with ω_max dt < 1). The slab moment gets there only
+over the finest pair ({r_n_last:.2f}; {r_n:.2f} over the steps with ω_max dt < 1). The slab
+deflection converges at about 2 down to dt = {r_s_dt:.2g} s and then levels off: at the finest step
+its difference from the reference is {r_s_floor:.1e} % of its peak, {r_s_abs:.1e} m, and it
+is largest late in the run; accumulated round-off of the incremental update is a plausible
+cause, not established here.
 
 The every-step maxima (the quantity of the tables above) against the reference run's
 (l = {t_le:g} m), and the rail deflection maximum against the semi-analytic value (time and
@@ -856,11 +869,13 @@ dt = {c_steps} s:
 {coupled_table}
 
 Observed rate {c_all:.2f} over all four steps ({c_coarse:.2f} over the three coarsest,
-{c_fine:.2f} over the three finest), a little below 2. As with the moving load, the wheels
-crossing element nodes excite the highest modes of the mesh (here ω_max = {c_omega:.3g} rad/s,
-0.5 m elements), and over these steps ω_max dt = {c_wdt_max:.2g} .. {c_wdt_min:.2g}: the
-coarser steps do not resolve them. The errors are tiny: {c_worst:.1e} % of the peak at
-dt = {c_dt_coarse:g} s.
+{c_fine:.2f} over the three finest), a little below 2. The highest mode of this track mesh
+(0.5 m elements) is ω_max = {c_omega:.3g} rad/s, so ω_max dt = {c_wdt_max:.2g} ..
+{c_wdt_min:.2g} over these steps; since the rate stays at {c_fine:.2f} where ω_max dt ≤ 1,
+unresolved track modes are not the whole explanation. Two candidates, not separated here:
+the Hertz springs stiffen the system at the wheels (its highest frequency is above the
+track's), and the wheels cross element nodes, where the rail's Hermite curvature jumps.
+The errors are tiny: {c_worst:.1e} % of the peak at dt = {c_dt_coarse:g} s.
 
 ## Regenerate
 
