@@ -471,6 +471,11 @@ def _pct(x: float) -> str:
     return f"{100 * x:+.2e} %" if abs(100 * x) < 1e-2 else f"{100 * x:+.4f} %"
 
 
+def _signed(percent: float) -> str:
+    """A difference already in per cent: 4 decimals, or 2 significant digits if small."""
+    return f"{percent:+.1e}" if abs(percent) < 1e-2 else f"{percent:+.4f}"
+
+
 def table1_markdown(frame: pd.DataFrame) -> tuple[str, str]:
     """The Table 1 comparison, and the FE errors of the four quantities."""
     rows1, rows2 = [], []
@@ -484,13 +489,13 @@ def table1_markdown(frame: pd.DataFrame) -> tuple[str, str]:
                 f"{r['fe_rail_deflection']:.5f}",
                 f"{r['semi_analytic_vs_paper_reference_percent']:+.2f}",
                 f"{r['paper_fem_vs_semi_analytic_percent']:+.2f}",
-                f"{r['fe_error_rail_deflection_percent']:+.4f}",
+                _signed(r["fe_error_rail_deflection_percent"]),
             ]
         )
         rows2.append(
             [f"{r['speed_m_s']:g}"]
             + [f"{r[f'semi_analytic_{q}']:.5g}" for q in QUANTITIES[1:]]
-            + [f"{r[f'fe_error_{q}_percent']:+.4f}" for q in QUANTITIES]
+            + [_signed(r[f"fe_error_{q}_percent"]) for q in QUANTITIES]
             + [f"{r['track_length_m']:.1f}", f"{r['time_step_s']:.3g}", f"{r['steps']:d}"]
         )
     t1 = _md_table(
@@ -747,7 +752,8 @@ Max rail deflection in mm/kN:
 
 {table1}
 
-The other three quantities (semi-analytic maxima per kN) and the FE errors of all four,
+(MODEL.md 7.1: the paper's 50 m/s reference value, 0.0152, is most likely a misprint of
+0.0155.) The other three quantities (semi-analytic maxima per kN) and the FE errors of all four,
 with the finite track used:
 
 {table1_errors}
