@@ -15,11 +15,13 @@ It does three things and prints its progress:
 2. mesh convergence: the same FE maxima at v = 0 and 150 m/s for element
    lengths 1, 0.5, 0.25 and 0.125 m with a time step small enough that its
    error is negligible, against :func:`slabtrack.analytic.max_response`;
-3. time-step convergence: the FE maxima at v = 150 m/s with 0.25 m elements
-   for five time steps, against a run with a much smaller one and against
-   the semi-analytic value; and the mid-track rail deflection history of the
-   coupled vehicle-track model (paper preset over a harmonic irregularity)
-   against a run with a much smaller time step.
+3. time-step convergence: at v = 150 m/s with 0.25 m elements, for five time
+   steps, the response histories at the measuring point and their maxima
+   against a run with a much smaller step, and the maxima against the
+   semi-analytic value; the histories again with 1 m elements, whose highest
+   mode the finer steps resolve; and the mid-track rail deflection history of
+   the coupled vehicle-track model (paper preset over a harmonic
+   irregularity) against a run with a much smaller time step.
 
 The observed rates are slopes of least-squares lines through log(error)
 against log(l) or log(dt) (:func:`numpy.polyfit`).  Outputs:
@@ -607,6 +609,25 @@ def time_markdown(timing: dict, coupled: dict) -> dict[str, str]:
             "coupled_table": coupled_table}  # fmt: skip
 
 
+def time_verdict(worst_time: dict, timing: dict) -> str:
+    """Which maxima have a time error above their mesh error at the studied steps."""
+    mesh_error = timing["mesh_error"]
+    above = [q for q in QUANTITIES if abs(worst_time[q]) > abs(mesh_error[q])]
+    if not above:
+        return "Every time error is below the mesh error."
+    i20 = TIME_DIVISIONS.index(20)
+    parts = "; ".join(
+        f"{LABELS[q]}: time error {_pct(timing['max_errors'][q][i20])}, mesh error "
+        f"{_pct(mesh_error[q])}"
+        for q in above
+    )
+    return (
+        f"So for the {' and the '.join(LABELS[q] for q in above)} the time error of the "
+        "maximum can exceed the (very small) mesh error; at l/(20 v), the Table 1 setting, "
+        f"{parts}. For the other quantities the time error is well below the mesh error."
+    )
+
+
 def write_markdown(
     path: Path,
     frame: pd.DataFrame,
@@ -625,6 +646,8 @@ def write_markdown(
     static, moving = mesh[MESH_SPEEDS[0]], mesh[MESH_SPEEDS[1]]
     i_mesh_dt = int(np.argmin(np.abs(timing["dt"] - seconds["mesh_dt"])))
     t1_row = frame.set_index("speed_m_s").loc[MESH_SPEEDS[1]]
+    worst_time = {q: timing["max_errors"][q][np.argmax(np.abs(timing["max_errors"][q]))]
+                  for q in QUANTITIES}  # fmt: skip
     beam = validation.double_beam(slabtrack.load_config(preset="hussein-hunt-2006"))
     text = TEMPLATE.format(
         table1=t1,
@@ -694,7 +717,11 @@ def write_markdown(
         t_interval=HISTORY_INTERVAL * 1e3,
         h_rates=", ".join(f"{LABELS[q]} {timing['history_rates'][q]:.2f}" for q in QUANTITIES),
         h_rates_fine=", ".join(f"{timing['history_rates_fine'][q]:.2f}" for q in QUANTITIES),
-        t_mesh=", ".join(f"{LABELS[q]} {_pct(timing['mesh_error'][q])}" for q in QUANTITIES),
+        t_vs_mesh="; ".join(
+            f"{LABELS[q]} {_pct(worst_time[q])} against {_pct(timing['mesh_error'][q])}"
+            for q in QUANTITIES
+        ),
+        t_verdict=time_verdict(worst_time, timing),
         c_steps=", ".join(f"{dt:g}" for dt in COUPLED_STEPS),
         c_ref=COUPLED_REFERENCE_STEP,
         c_peak=coupled["peak"] * 1e3,
@@ -863,8 +890,8 @@ little: besides the error of the history it contains the error of taking the max
 discrete steps, which depends on where the true peak falls between two steps (at a node the
 rail deflection peaks when the load is {w_peak_mm:.1f} mm past it, the slab deflection
 {ws_peak_mm:.1f} mm past it, and the load moves v dt = l/n per step), bounded by O((v dt)²)
-but not monotone in dt. At every step studied it is far below the mesh error at
-l = {t_le:g} m ({t_mesh}).
+but not monotone in dt. Largest time error of each maximum over the steps studied against
+its mesh error at l = {t_le:g} m (finest dt against semi-analytic): {t_vs_mesh}. {t_verdict}
 
 **Coupled vehicle–track model.** The paper preset on a 40 m track, the Manchester vehicle at
 80 km/h over a harmonic irregularity of amplitude 0.1 mm and wavelength 0.9 m, 0.03 s from

@@ -171,15 +171,23 @@ def back_substitution(factor: np.ndarray, y: np.ndarray, x: np.ndarray) -> None:
 def band_matvec2(
     a_full: np.ndarray, x: np.ndarray, b_full: np.ndarray, y: np.ndarray, out: np.ndarray
 ) -> None:
-    """``out[:n] = A x + B y`` for banded A, B of equal width in full-band storage."""
+    """``out[:n] = A x + B y`` for banded A, B of equal width in full-band storage.
+
+    Interior rows take whole contiguous slices (the loop vectorises); the
+    first and last ``bw`` rows are clipped to the matrix.
+    """
     n, width = a_full.shape
     bw = (width - 1) // 2
     for i in range(n):
-        s = 0.0
         o = i - bw
+        s = 0.0
         if bw <= i < n - bw:
+            a = a_full[i]
+            b = b_full[i]
+            xs = x[o : o + width]
+            ys = y[o : o + width]
             for k in range(width):
-                s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
+                s += a[k] * xs[k] + b[k] * ys[k]
         else:
             for k in range(max(0, -o), min(width, n - o)):
                 s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]

@@ -219,6 +219,7 @@ class Simulation:
             self.probe_idx, self.probe_w, self.found_k, self.found_c, self.every,
             self.out_probe, self.out_found, self.out_force, self.out_z, self.out_zdd,
             self.envelope, self.ext_probe, self.ext_force, self.ext_found,
+            *self._node_operators(n),
         )  # fmt: skip
         self.steps_done = 0
         self.status, self.message = "complete", ""
@@ -248,6 +249,11 @@ class Simulation:
 
         self.a[:n] = spla.spsolve(self.track.mass.tocsc(), -(self.track.damping @ self.v[:n]))
         return speed * (ahead.vehicle - behind.vehicle) / (2 * h)
+
+    def _node_operators(self, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Node deflection and curvature rows, constrained DOFs pointing at slot n."""
+        deflection, idx, wgt = self.track.node_operators()
+        return np.where(deflection < 0, n, deflection), np.where(idx < 0, n, idx), wgt
 
     def irregularity_under_wheels(self, first: int, count: int) -> np.ndarray:
         """r at every wheelset for steps ``first+1 .. first+count``, shape (count, nw)."""

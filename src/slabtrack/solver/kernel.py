@@ -133,46 +133,36 @@ def solve_contact(delta, delta0, comp, coef, tol, max_iter, work_j, work_r, forc
     return -1
 
 
-@njit(cache=True)
-def _node_curvatures(u, el_dofs, length, out):  # noqa: ANN001, ANN202
-    """w'' at the nodes: mean of the adjacent elements' end values (one at the ends)."""
-    n_el = el_dofs.shape[0]
-    l2 = length * length
-    for node in range(n_el + 1):
-        out[node] = 0.0
-    for e in range(n_el):
-        w1 = u[el_dofs[e, 0]]
-        t1 = u[el_dofs[e, 1]]
-        w2 = u[el_dofs[e, 2]]
-        t2 = u[el_dofs[e, 3]]
-        left = (-6.0 * w1 + 6.0 * w2) / l2 + (-4.0 * t1 - 2.0 * t2) / length
-        right = (6.0 * w1 - 6.0 * w2) / l2 + (2.0 * t1 + 4.0 * t2) / length
-        wl = 1.0 if e == 0 else 0.5
-        wr = 1.0 if e == n_el - 1 else 0.5
-        out[e] += wl * left
-        out[e + 1] += wr * right
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _update_envelopes(u, deflection_idx, curvature_idx, curvature_w, env):  # noqa: ANN001, ANN202
+    """Max and min over time, at every node, of rail w, slab w, rail w'', slab w''."""
+    n_nodes = deflection_idx.shape[1]
+    for b in range(2):
+        for j in range(n_nodes):
+            w = u[deflection_idx[b, j]]
+            env[2 * b, j] = max(env[2 * b, j], w)
+            env[2 * b + 1, j] = min(env[2 * b + 1, j], w)
+        for j in range(n_nodes):
+            c = 0.0
+            for q in range(8):
+                c += curvature_w[b, j, q] * u[curvature_idx[b, j, q]]
+            env[4 + 2 * b, j] = max(env[4 + 2 * b, j], c)
+            env[5 + 2 * b, j] = min(env[5 + 2 * b, j], c)
 
 
 @njit(cache=True)
-def _update_envelope(values, env, row):  # noqa: ANN001, ANN202
-    for i in range(values.shape[0]):
-        if values[i] > env[row, i]:
-            env[row, i] = values[i]
-        if values[i] < env[row + 1, i]:
-            env[row + 1, i] = values[i]
-
-
-@njit(cache=True)
-def record_state(state, force, recorder, rail_el, slab_el, length, curv, sample, sampled):  # noqa: ANN001, ANN201
+def record_state(state, force, fsum, recorder, sample, sampled):  # noqa: ANN001, ANN201
     """Envelopes and extremes every step; a stored sample when ``sampled``.
 
-    ``state = (u, v, a, z, zd, zdd)``; ``recorder`` is the tuple built by
-    :func:`slabtrack.solver.driver.Simulation` (probes, foundation vectors, outputs).
+    ``state = (u, v, a, z, zd, zdd)``; ``fsum`` the foundation force; ``recorder``
+    the tuple built by :class:`slabtrack.solver.driver.Simulation` (probes, node
+    operators, outputs).
     """
     u, v, a, z, _, zdd = state
-    (probe_idx, probe_w, found_k, found_c, _, out_probe, out_found, out_force, out_z,
-     out_zdd, env, ext_probe, ext_force, ext_found) = recorder  # fmt: skip
-    n = found_k.shape[0] - 1
+    probe_idx, probe_w = recorder[0], recorder[1]
+    out_probe, out_found, out_force, out_z, out_zdd = recorder[5:10]
+    env, ext_probe, ext_force, ext_found = recorder[10:14]
+    deflection_idx, curvature_idx, curvature_w = recorder[14:17]
     n_probe = probe_idx.shape[0]
     for p in range(n_probe):
         su = 0.0
@@ -184,35 +174,18 @@ def record_state(state, force, recorder, rail_el, slab_el, length, curv, sample,
             su += wgt * u[d]
             sv += wgt * v[d]
             sa += wgt * a[d]
-        if su > ext_probe[0, p]:
-            ext_probe[0, p] = su
-        if su < ext_probe[1, p]:
-            ext_probe[1, p] = su
+        ext_probe[0, p] = max(ext_probe[0, p], su)
+        ext_probe[1, p] = min(ext_probe[1, p], su)
         if sampled:
             out_probe[sample, 0, p] = su
             out_probe[sample, 1, p] = sv
             out_probe[sample, 2, p] = sa
-    fsum = 0.0
-    for i in range(n):
-        fsum += found_k[i] * u[i] + found_c[i] * v[i]
     ext_found[0] = max(ext_found[0], fsum)
     ext_found[1] = min(ext_found[1], fsum)
     for k in range(force.shape[0]):
         ext_force[0, k] = max(ext_force[0, k], force[k])
         ext_force[1, k] = min(ext_force[1, k], force[k])
-    n_nodes = rail_el.shape[0] + 1
-    for node in range(n_nodes - 1):
-        curv[node] = u[rail_el[node, 0]]
-    curv[n_nodes - 1] = u[rail_el[n_nodes - 2, 2]]
-    _update_envelope(curv, env, 0)
-    for node in range(n_nodes - 1):
-        curv[node] = u[slab_el[node, 0]]
-    curv[n_nodes - 1] = u[slab_el[n_nodes - 2, 2]]
-    _update_envelope(curv, env, 2)
-    _node_curvatures(u, rail_el, length, curv)
-    _update_envelope(curv, env, 4)
-    _node_curvatures(u, slab_el, length, curv)
-    _update_envelope(curv, env, 6)
+    _update_envelopes(u, deflection_idx, curvature_idx, curvature_w, env)
     if sampled:
         out_found[sample] = fsum
         for k in range(force.shape[0]):
@@ -220,6 +193,39 @@ def record_state(state, force, recorder, rail_el, slab_el, length, curv, sample,
         for i in range(z.shape[0]):
             out_z[sample, i] = z[i]
             out_zdd[sample, i] = zdd[i]
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _foundation_force(u, v, found_k, found_c, n):  # noqa: ANN001, ANN202
+    """Total bearing force g . u + h . v [N]."""
+    s = 0.0
+    for i in range(n):
+        s += found_k[i] * u[i] + found_c[i] * v[i]
+    return s
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _newmark_update(u, v, a, du, ut, vt, found_k, found_c, nm, n):  # noqa: ANN001, ANN202
+    """u, v, a <- step n+1 from the increment ``du``; ut, vt <- the next step's M and C
+    multiplicands; returns (sum |u|, max |u|, foundation force)."""
+    a1, a2, a3, a4, a5, a6 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
+    total = 0.0
+    biggest = 0.0
+    fsum = 0.0
+    for i in range(n):
+        d = du[i]
+        anew = a1 * d - a3 * v[i] - a4 * a[i]
+        vnew = a2 * d - a5 * v[i] - a6 * a[i]
+        unew = u[i] + d
+        u[i] = unew
+        v[i] = vnew
+        a[i] = anew
+        ut[i] = a3 * vnew + (1.0 + a4) * anew
+        vt[i] = (1.0 + a5) * vnew + a6 * anew
+        total += abs(unew)
+        biggest = max(biggest, abs(unew))
+        fsum += found_k[i] * unew + found_c[i] * vnew
+    return total, biggest, fsum
 
 
 @njit(cache=True)
@@ -244,7 +250,7 @@ def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorde
     wheel_x0, irregularity, coef, tol, max_iter, delta = wheels
     veh_kinv, veh_m, veh_c, veh_k, veh_w, wheel_local = vehicle
     load_x0, load_p, load_omega = loads
-    sample_every = recorder[4]
+    found_k, found_c, sample_every = recorder[2], recorder[3], recorder[4]
     a1, a2, a3, a4, a5, a6 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
     n = factor.shape[0]
     n_el = rail_el.shape[0]
@@ -269,19 +275,21 @@ def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorde
     vrhs = np.zeros(10)
     vtilde = np.zeros(10)
     vfree = np.zeros(z.shape[0])
-    curv = np.zeros(n_el + 1)
     for k in range(nw):
         d = delta[k]
         force[k] = coef * d * math.sqrt(d) if d > 0.0 else 0.0
     if first_step == 0:
-        record_state(state, force, recorder, rail_el, slab_el, length, curv, 0, True)
+        fsum = _foundation_force(u, v, found_k, found_c, n)
+        record_state(state, force, fsum, recorder, 0, True)
+    for i in range(n):
+        ut[i] = a3 * v[i] + (1.0 + a4) * a[i]
+        vt[i] = (1.0 + a5) * v[i] + a6 * a[i]
+    ut[n] = 0.0
+    vt[n] = 0.0
     for step in range(first_step, first_step + n_steps):
         t = (step + 1) * dt
         local = step - first_step
         # 1. track free increment (incremental form: Keff du = dF + M(..) + C(..)), forward half
-        for i in range(n):
-            ut[i] = a3 * v[i] + (1.0 + a4) * a[i]
-            vt[i] = (1.0 + a5) * v[i] + a6 * a[i]
         band_matvec2(m_full, ut, c_full, vt, rhs)
         amp_new = math.cos(load_omega * t)
         amp_old = math.cos(load_omega * (t - dt))
@@ -365,16 +373,7 @@ def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorde
                 for i in range(starts[k], ends[k]):
                     rhs[i] += fk * ys[k, i]
         back_substitution(factor, rhs, unew)  # unew <- du
-        total = 0.0
-        biggest = 0.0
-        for i in range(n):
-            du = unew[i]
-            anew = a1 * du - a3 * v[i] - a4 * a[i]
-            v[i] = a2 * du - a5 * v[i] - a6 * a[i]
-            a[i] = anew
-            u[i] += du
-            total += abs(u[i])
-            biggest = max(biggest, abs(u[i]))
+        total, biggest, fsum = _newmark_update(u, v, a, unew, ut, vt, found_k, found_c, nm, n)
         for b in range(n_veh):
             o = 10 * b
             for i in range(10):
@@ -392,15 +391,5 @@ def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorde
         if biggest > limit:
             return EXPLODED, local, 0
         done = step + 1
-        record_state(
-            state,
-            force,
-            recorder,
-            rail_el,
-            slab_el,
-            length,
-            curv,
-            done // sample_every,
-            done % sample_every == 0,
-        )
+        record_state(state, force, fsum, recorder, done // sample_every, done % sample_every == 0)
     return OK, n_steps, 0

@@ -83,6 +83,30 @@ class TrackModel:
                     vector[dof] += weight * value
         return vector
 
+    def node_operators(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Sparse rows giving, at every node, rail w, slab w, rail w'' and slab w''.
+
+        Returns ``deflection_idx`` (2, n_nodes), and ``curvature_idx``,
+        ``curvature_w`` (2, n_nodes, 8): ``w''`` at node j is the mean of the end
+        values of the elements on either side (one element at the track ends), the
+        same rule as :meth:`point_vector`.  Constrained DOFs are -1 (weight 0).
+        """
+        n_nodes = self.n_elements + 1
+        deflection = np.empty((2, n_nodes), dtype=np.int64)
+        idx = -np.ones((2, n_nodes, 8), dtype=np.int64)
+        wgt = np.zeros((2, n_nodes, 8))
+        for b, el in enumerate((self.rail_element_dofs, self.slab_dofs)):
+            deflection[b, :-1] = el[:, 0]
+            deflection[b, -1] = el[-1, 2]
+            for j in range(n_nodes):
+                stencil = self._stencil(j * self.element_length, 2)
+                for slot, (e, xi, weight) in zip((0, 4), stencil, strict=False):
+                    idx[b, j, slot : slot + 4] = el[e]
+                    shape = hermite_curvature(xi, self.element_length)
+                    wgt[b, j, slot : slot + 4] = weight * shape
+        wgt[idx < 0] = 0.0
+        return deflection, idx, wgt
+
     def _stencil(self, x: float, derivative: int) -> list[tuple[int, float, float]]:
         e, xi = self.locate(x)
         node = round(x / self.element_length)
