@@ -92,8 +92,9 @@ def opensees_comparison(repeats: int) -> dict:
         slab_times.append(time.perf_counter() - started)
     ops_out = None
     for _ in range(max(1, repeats // 2)):
-        ops_out = opensees_twin.run_opensees(cfg)
+        ops_out = opensees_twin.run_opensees(cfg, system="BandSPD")
         ops_times.append(ops_out[2])
+    profile_seconds = opensees_twin.run_opensees(cfg, system="ProfileSPD")[2]
     t_ops, w_ops, _ = ops_out
     w_slab = res.dataset.rail_deflection.values[:, 0]
     t_slab = res.dataset.time.values
@@ -106,7 +107,10 @@ def opensees_comparison(repeats: int) -> dict:
         "slabtrack_seconds": slab,
         "slabtrack_solver_seconds": float(res.dataset.attrs["solver_time"]),
         "opensees_seconds": ops,
+        "opensees_system": "BandSPD",
         "speedup": ops / slab,
+        "opensees_profilespd_seconds": profile_seconds,
+        "speedup_vs_profilespd": profile_seconds / slab,
         "max_relative_difference": diff,
         "steps": int(res.dataset.attrs["n_steps"]),
         "track_dofs": int(res.dataset.attrs["track_dofs"]),

@@ -234,7 +234,7 @@ def test_time_step_convergence_of_the_coupled_run_is_second_order():
     Rate fitted over dt = 2.5e-5 .. 6.25e-6 (the asymptotic range: the rail's
     shortest element modes, ~1e5 rad/s, are resolved there) against
     dt = 7.8125e-7 must lie in [1.8, 2.3] (the wheel crossing element nodes,
-    where the Hermite curvature jumps, keeps it a little below 2; measured 1.86)."""
+    where the Hermite curvature jumps, keeps it a little below 2; measured 1.82)."""
     rate, errs = _observed_rate(_mid_history, np.array([2.5e-5, 1.25e-5, 6.25e-6]), 7.8125e-7)
     assert 1.8 <= rate <= 2.3, (errs, rate)
 

@@ -192,3 +192,44 @@ def band_matvec2(
             for k in range(max(0, -o), min(width, n - o)):
                 s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
         out[i] = s
+
+
+@njit(cache=True, fastmath=_FAST)
+def forward_substitution_matvec(
+    factor: np.ndarray,
+    a_full: np.ndarray,
+    x: np.ndarray,
+    b_full: np.ndarray,
+    y: np.ndarray,
+    extra: np.ndarray,
+    z: np.ndarray,
+) -> None:
+    """``z = L^-1 (A x + B y + extra)`` in one sweep.
+
+    Each row's product terms do not depend on the substitution's chain of
+    results, so the processor overlaps them with it: the matrix-vector product
+    comes almost free next to the latency-bound substitution.
+    """
+    n, width = factor.shape
+    full = a_full.shape[1]
+    bw = (full - 1) // 2
+    for i in range(n):
+        o = i - bw
+        s = extra[i]
+        if bw <= i < n - bw:
+            a = a_full[i]
+            b = b_full[i]
+            xs = x[o : o + full]
+            ys = y[o : o + full]
+            for k in range(full):
+                s += a[k] * xs[k] + b[k] * ys[k]
+        else:
+            for k in range(max(0, -o), min(full, n - o)):
+                s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
+        kmax = min(width - 1, i)
+        acc = 0.0
+        for k in range(2, kmax + 1):
+            acc += factor[i, k] * z[i - k]
+        if kmax >= 1:
+            s = s - acc - factor[i, 1] * z[i - 1]
+        z[i] = s * factor[i, 0]

@@ -27,12 +27,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .banded import (
-    back_substitution,
-    band_matvec2,
-    forward_substitution,
-    forward_substitution_decaying,
-)
+from .banded import forward_substitution_decaying, forward_substitution_matvec
 
 WHEEL_CUTOFF = 1e-20
 """Relative size below which a wheel's influence vector y_k is taken as decayed."""
@@ -205,15 +200,27 @@ def _foundation_force(u, v, found_k, found_c, n):  # noqa: ANN001, ANN202
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"})
-def _newmark_update(u, v, a, du, ut, vt, found_k, found_c, nm, n):  # noqa: ANN001, ANN202
-    """u, v, a <- step n+1 from the increment ``du``; ut, vt <- the next step's M and C
-    multiplicands; returns (sum |u|, max |u|, foundation force)."""
+def back_substitution_update(factor, z, du, u, v, a, ut, vt, found_k, found_c, nm):  # noqa: ANN001, ANN201
+    """``du = L^-T z`` and, row by row as each ``du[i]`` is known, the Newmark update
+    of u, v, a, the next step's M and C multiplicands ut, vt, and the foundation
+    force (the update overlaps the latency-bound substitution).
+
+    Returns (max |u|, foundation force); the force is NaN if any state is.
+    """
     a1, a2, a3, a4, a5, a6 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
-    total = 0.0
+    n, width = factor.shape
     biggest = 0.0
     fsum = 0.0
-    for i in range(n):
-        d = du[i]
+    for i in range(n - 1, -1, -1):
+        kmax = min(width - 1, n - 1 - i)
+        acc = 0.0
+        for k in range(2, kmax + 1):
+            acc += factor[i + k, k] * du[i + k]
+        s = z[i] - acc
+        if kmax >= 1:
+            s -= factor[i + 1, 1] * du[i + 1]
+        d = s * factor[i, 0]
+        du[i] = d
         anew = a1 * d - a3 * v[i] - a4 * a[i]
         vnew = a2 * d - a5 * v[i] - a6 * a[i]
         unew = u[i] + d
@@ -222,10 +229,9 @@ def _newmark_update(u, v, a, du, ut, vt, found_k, found_c, nm, n):  # noqa: ANN0
         a[i] = anew
         ut[i] = a3 * vnew + (1.0 + a4) * anew
         vt[i] = (1.0 + a5) * vnew + a6 * anew
-        total += abs(unew)
         biggest = max(biggest, abs(unew))
         fsum += found_k[i] * unew + found_c[i] * vnew
-    return total, biggest, fsum
+    return biggest, fsum
 
 
 @njit(cache=True)
@@ -260,6 +266,7 @@ def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorde
     ut = np.empty(n + 1)
     vt = np.empty(n + 1)
     rhs = np.zeros(n + 1)
+    extra = np.zeros(n + 1)
     unew = np.zeros(n + 1)
     ys = np.zeros((nw, n + 1))
     starts = np.zeros(nw, dtype=np.int64)
@@ -290,7 +297,6 @@ def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorde
         t = (step + 1) * dt
         local = step - first_step
         # 1. track free increment (incremental form: Keff du = dF + M(..) + C(..)), forward half
-        band_matvec2(m_full, ut, c_full, vt, rhs)
         amp_new = math.cos(load_omega * t)
         amp_old = math.cos(load_omega * (t - dt))
         for p in range(load_x0.shape[0]):
@@ -302,15 +308,27 @@ def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorde
                 hermite_at((x - e * length) / length, length, shape)
                 f = load_p[p] * (amp_new if side == 0 else -amp_old)
                 for q in range(4):
-                    rhs[rail_el[e, q]] += f * shape[q]
+                    extra[rail_el[e, q]] += f * shape[q]
         for k in range(nw):  # remove the contact forces of t_n at their positions
             x = wheel_x0[k] + speed * (t - dt)
             e = min(max(int(x / length), 0), n_el - 1)
             hermite_at((x - e * length) / length, length, shape)
             for q in range(4):
-                rhs[rail_el[e, q]] -= force[k] * shape[q]
-        rhs[n] = 0.0
-        forward_substitution(factor, rhs, rhs, 0)
+                extra[rail_el[e, q]] -= force[k] * shape[q]
+        extra[n] = 0.0
+        forward_substitution_matvec(factor, m_full, ut, c_full, vt, extra, rhs)
+        for p in range(load_x0.shape[0]):  # the load terms are sparse: clear them again
+            for side in range(2):
+                x = load_x0[p] + speed * (t - side * dt)
+                if 0.0 <= x <= track_length:
+                    e = min(int(x / length), n_el - 1)
+                    for q in range(4):
+                        extra[rail_el[e, q]] = 0.0
+        for k in range(nw):
+            x = wheel_x0[k] + speed * (t - dt)
+            e = min(max(int(x / length), 0), n_el - 1)
+            for q in range(4):
+                extra[rail_el[e, q]] = 0.0
         # 2. wheel compliances; rail under each wheel before the increment
         for k in range(nw):
             x = wheel_x0[k] + speed * t
@@ -372,8 +390,8 @@ def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorde
             if fk != 0.0:
                 for i in range(starts[k], ends[k]):
                     rhs[i] += fk * ys[k, i]
-        back_substitution(factor, rhs, unew)  # unew <- du
-        total, biggest, fsum = _newmark_update(u, v, a, unew, ut, vt, found_k, found_c, nm, n)
+        biggest, fsum = back_substitution_update(factor, rhs, unew, u, v, a, ut, vt, found_k,
+                                                 found_c, nm)  # fmt: skip
         for b in range(n_veh):
             o = 10 * b
             for i in range(10):
@@ -384,9 +402,9 @@ def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorde
                 zd[o + i] = a2 * du - a5 * zd[o + i] - a6 * zdd[o + i]
                 zdd[o + i] = anew
                 z[o + i] += du
-                total += abs(z[o + i])
+                fsum += 0.0 * z[o + i]  # a NaN or infinity anywhere shows in fsum
                 biggest = max(biggest, abs(z[o + i]))
-        if not math.isfinite(total):
+        if not math.isfinite(fsum):
             return NOT_FINITE, local, 0
         if biggest > limit:
             return EXPLODED, local, 0

@@ -153,6 +153,47 @@ def _discrete_positions(spacing: float, offset: float, length: float) -> np.ndar
     return np.arange(first, length + 1e-9 * spacing, spacing)
 
 
+def _scatter(dofs: np.ndarray, blocks: np.ndarray, n: int) -> sp.csr_matrix:
+    """Sum element blocks into an n x n sparse matrix.
+
+    ``dofs`` (n_blocks, m) are the global DOFs of each block, ``blocks``
+    (n_blocks, m, m) or one (m, m) block shared by all.
+    """
+    if len(dofs) == 0:
+        return sp.csr_matrix((n, n))
+    m = dofs.shape[1]
+    blocks = np.broadcast_to(blocks, (len(dofs), m, m))
+    rows = np.broadcast_to(dofs[:, :, None], blocks.shape).ravel()
+    cols = np.broadcast_to(dofs[:, None, :], blocks.shape).ravel()
+    return sp.coo_matrix((blocks.ravel(), (rows, cols)), shape=(n, n)).tocsr()
+
+
+def _point_shapes(cfg: SimulationConfig, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Element index and Hermite shape values (n, 4) at support positions."""
+    le, n_el = cfg.track.element_length, cfg.track.n_elements
+    elements = np.minimum(np.floor(positions / le + 1e-9).astype(np.int64), n_el - 1)
+    xi = np.clip(positions / le - elements, 0.0, 1.0)
+    shapes = np.array([hermite_shape(x, le) for x in xi]).reshape(len(positions), 4)
+    return elements, shapes
+
+
+def _layer_unit_matrix(cfg, layer: str, dofs: np.ndarray, n: int, coupled: bool):  # noqa: ANN001, ANN202
+    """A pad or bearing layer per unit stiffness: consistent continuous layer, or discrete
+    springs of ``spacing`` each through the shape functions.  ``coupled`` layers act
+    between the first and second half of ``dofs`` (rail - slab), the others on ground."""
+    section = getattr(cfg, layer)
+    le = cfg.track.element_length
+    if section.layout == "continuous":
+        unit = layer_matrix(1.0, le)
+        block = np.block([[unit, -unit], [-unit, unit]]) if coupled else unit
+        return _scatter(dofs, block, n)
+    positions = _discrete_positions(section.spacing, section.offset, cfg.track.length)
+    elements, shapes = _point_shapes(cfg, positions)
+    g = np.hstack([shapes, -shapes]) if coupled else shapes
+    blocks = section.spacing * g[:, :, None] * g[:, None, :]
+    return _scatter(dofs[elements], blocks, n)
+
+
 def assemble_track(cfg: SimulationConfig) -> TrackModel:
     """Assemble M, C, K of the double-beam track described by ``cfg``.
 
@@ -169,44 +210,18 @@ def assemble_track(cfg: SimulationConfig) -> TrackModel:
     k1, c1 = cfg.pads.stiffness, cfg.pads.damping
     k2, c2 = cfg.bearings.stiffness, cfg.bearings.damping
 
-    triplets: dict[str, tuple[list, list, list]] = {key: ([], [], []) for key in "MCK"}
-
-    def add(matrix: str, dofs: np.ndarray, block: np.ndarray) -> None:
-        rows, cols, vals = triplets[matrix]
-        rows.append(np.repeat(dofs, len(dofs)))
-        cols.append(np.tile(dofs, len(dofs)))
-        vals.append(block.ravel())
-
-    ke1, me1 = beam_stiffness(ei1, le), beam_mass(m1, le)
-    ke2, me2 = beam_stiffness(ei2, le), beam_mass(m2, le)
-    s_unit = layer_matrix(1.0, le)
-    coupling = np.block([[s_unit, -s_unit], [-s_unit, s_unit]])
-    for e in range(n_el):
-        add("K", rail_el[e], ke1)
-        add("M", rail_el[e], me1)
-        add("K", slab[e], ke2)
-        add("M", slab[e], me2)
-        both = np.concatenate([rail_el[e], slab[e]])
-        if cfg.pads.layout == "continuous":
-            add("K", both, k1 * coupling)
-            add("C", both, c1 * coupling)
-
-    def element_at(x: float) -> tuple[int, np.ndarray]:
-        e = min(int(np.floor(x / le + 1e-9)), n_el - 1)
-        return e, hermite_shape(min(max(x / le - e, 0.0), 1.0), le)
-
-    if cfg.pads.layout == "discrete":
-        p = cfg.pads.spacing
-        for x in _discrete_positions(p, cfg.pads.offset, cfg.track.length):
-            e, shape = element_at(x)
-            g = np.concatenate([shape, -shape])
-            both = np.concatenate([rail_el[e], slab[e]])
-            add("K", both, k1 * p * np.outer(g, g))
-            add("C", both, c1 * p * np.outer(g, g))
-    full = {key: _sparse(*t, n_full) for key, t in triplets.items()}
-    bearings = _bearing_unit_matrix(cfg, slab, n_full, element_at)
-    full["K"] = full["K"] + k2 * bearings
-    full["C"] = full["C"] + c2 * bearings
+    both = np.hstack([rail_el, slab])
+    pads = _layer_unit_matrix(cfg, "pads", both, n_full, coupled=True)
+    bearings = _layer_unit_matrix(cfg, "bearings", slab, n_full, coupled=False)
+    full = {
+        "M": _scatter(rail_el, beam_mass(m1, le), n_full)
+        + _scatter(slab, beam_mass(m2, le), n_full),
+        "K": _scatter(rail_el, beam_stiffness(ei1, le), n_full)
+        + _scatter(slab, beam_stiffness(ei2, le), n_full)
+        + k1 * pads
+        + k2 * bearings,
+        "C": c1 * pads + c2 * bearings,
+    }
     translation = np.zeros(n_full)
     translation[slab[:, [0, 2]].ravel()] = 1.0
 
@@ -234,31 +249,3 @@ def assemble_track(cfg: SimulationConfig) -> TrackModel:
         rail_bending_stiffness=ei1,
         slab_bending_stiffness=ei2,
     )
-
-
-def _bearing_unit_matrix(cfg, slab, n_full, element_at):  # noqa: ANN001, ANN202
-    """Bearing layer matrix per unit stiffness: continuous consistent, or discrete springs."""
-    le = cfg.track.element_length
-    rows, cols, unit = [], [], []
-    if cfg.bearings.layout == "continuous":
-        s_unit = layer_matrix(1.0, le)
-        for e in range(cfg.track.n_elements):
-            rows.append(np.repeat(slab[e], 4))
-            cols.append(np.tile(slab[e], 4))
-            unit.append(s_unit.ravel())
-    else:
-        p = cfg.bearings.spacing
-        for x in _discrete_positions(p, cfg.bearings.offset, cfg.track.length):
-            e, shape = element_at(x)
-            rows.append(np.repeat(slab[e], 4))
-            cols.append(np.tile(slab[e], 4))
-            unit.append(p * np.outer(shape, shape).ravel())
-    return _sparse(rows, cols, unit, n_full)
-
-
-def _sparse(rows: list, cols: list, vals: list, n: int) -> sp.csr_matrix:
-    """Sum element contributions given as lists of index and value arrays."""
-    if not vals:
-        return sp.csr_matrix((n, n))
-    data = (np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols)))
-    return sp.coo_matrix(data, shape=(n, n)).tocsr()
