@@ -79,17 +79,21 @@ def opensees_comparison(repeats: int) -> dict:
         import opensees_twin
     except Exception as exc:  # noqa: BLE001 - optional dependency
         return {"skipped": f"{type(exc).__name__}: {exc}"}
-    try:
-        import openseespy.opensees  # noqa: F401
-    except Exception as exc:  # noqa: BLE001
-        return {"skipped": f"openseespy does not import: {exc}"}
     cfg = opensees_twin.slabtrack_config()
     slab_times, ops_times = [], []
     res = slabtrack.simulate(cfg)  # warm-up
+    # slabtrack first: once OpenSeesPy is loaded into the process, numba code in the
+    # same process runs about 2x slower (measured: 0.41 s -> 0.80 s median here)
+    solver_times = []
     for _ in range(repeats):
         started = time.perf_counter()
         res = slabtrack.simulate(cfg)
         slab_times.append(time.perf_counter() - started)
+        solver_times.append(float(res.dataset.attrs["solver_time"]))
+    try:
+        opensees_twin._import_opensees()
+    except Exception as exc:  # noqa: BLE001
+        return {"skipped": f"openseespy does not import: {exc}"}
     ops_out = None
     for _ in range(max(1, repeats // 2)):
         ops_out = opensees_twin.run_opensees(cfg, system="BandSPD")
@@ -105,7 +109,7 @@ def opensees_comparison(repeats: int) -> dict:
     slab, ops = statistics.median(slab_times), statistics.median(ops_times)
     return {
         "slabtrack_seconds": slab,
-        "slabtrack_solver_seconds": float(res.dataset.attrs["solver_time"]),
+        "slabtrack_solver_seconds": statistics.median(solver_times),
         "opensees_seconds": ops,
         "opensees_system": "BandSPD",
         "speedup": ops / slab,
