@@ -327,3 +327,54 @@ def test_same_configuration_gives_identical_results():
     b = slabtrack.simulate(cfg).dataset
     for name in ("rail_deflection", "contact_force", "rail_moment_max"):
         np.testing.assert_array_equal(a[name].values, b[name].values)
+
+
+@pytest.mark.parametrize(
+    "updates",
+    [
+        {
+            "irregularity.type": "cosine_dip",
+            "irregularity.depth": 5e-4,
+            "irregularity.length": 1.0,
+            "irregularity.position": 22.0,
+        },
+        {
+            "irregularity.type": "cosine_bump",
+            "irregularity.depth": 5e-4,
+            "irregularity.length": 1.0,
+            "irregularity.position": 22.0,
+        },
+        {
+            "irregularity.type": "dipped_joint",
+            "irregularity.angle": 0.01,
+            "irregularity.length": 1.0,
+            "irregularity.position": 22.5,
+        },
+        {"irregularity.type": "german", "irregularity.level": "high", "irregularity.n_waves": 200},
+        {"irregularity.type": "fra", "irregularity.track_class": 3, "irregularity.n_waves": 200},
+    ],
+)
+def test_every_irregularity_type_runs_and_excites_the_contact(updates):
+    """Each irregularity kind reaches the wheels: the contact force departs from the
+    smooth-track history by more than 0.1 % of the axle load somewhere."""
+    smooth = slabtrack.simulate(small_config(**{"solver.duration": 0.08})).dataset
+    rough = slabtrack.simulate(small_config(**{"solver.duration": 0.08, **updates})).dataset
+    diff = np.abs(rough.contact_force.values - smooth.contact_force.values).max()
+    assert diff > 1e-3 * 11000 * 9.81, diff
+    assert np.all(np.isfinite(rough.rail_deflection.values))
+
+
+def test_csv_profile_is_read_relative_to_the_config_file(tmp_path):
+    """A measured profile (CSV of x, r) given by a path relative to the TOML file."""
+    x = np.linspace(0.0, 40.0, 801)
+    r = 3e-4 * np.exp(-(((x - 22.0) / 0.3) ** 2))
+    (tmp_path / "profile.csv").write_text(
+        "x,r\n" + "\n".join(f"{a},{b}" for a, b in zip(x, r, strict=True))
+    )
+    (tmp_path / "run.toml").write_text(
+        "[track]\nlength = 40.0\n[vehicle]\nstart_position = 2.0\n[solver]\nduration = 0.08\n"
+        '[irregularity]\ntype = "csv"\nfile = "profile.csv"\n'
+    )
+    res = slabtrack.simulate(slabtrack.load_config(tmp_path / "run.toml"))
+    force = res.dataset.contact_force.values
+    assert res.success and force.max() - force.min() > 1e3
