@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import sys
+
 import pytest
 
 import slabtrack
@@ -21,3 +23,14 @@ def small_config(**updates):
 @pytest.fixture
 def paper_config():
     return slabtrack.load_config(preset="paper")
+
+
+def run_cli(args, capsys, monkeypatch):
+    """Run the ``slabtrack`` entry point in-process: (exit status, stdout, stderr)."""
+    from slabtrack import cli
+
+    monkeypatch.setattr(sys, "argv", ["slabtrack", *args])
+    with pytest.raises(SystemExit) as exc:
+        cli.main()
+    captured = capsys.readouterr()
+    return exc.value.code, captured.out, captured.err

@@ -1,27 +1,19 @@
 """The command line and the configuration round trip (issue 2)."""
 
-import sys
 
 import pytest
 import xarray as xr
 
 import slabtrack
-from slabtrack import cli
 
-
-def _run(args, capsys, monkeypatch):
-    monkeypatch.setattr(sys, "argv", ["slabtrack", *args])
-    with pytest.raises(SystemExit) as exc:
-        cli.main()
-    out = capsys.readouterr()
-    return exc.value.code, out.out, out.err
+from .conftest import run_cli
 
 
 def test_config_show_is_complete_and_loads_back_to_the_same_configuration(
     tmp_path, capsys, monkeypatch
 ):
     for preset in slabtrack.presets:
-        code, text, _ = _run(["config", "show", "--preset", preset], capsys, monkeypatch)
+        code, text, _ = run_cli(["config", "show", "--preset", preset], capsys, monkeypatch)
         assert code == 0
         path = tmp_path / f"{preset}.toml"
         path.write_text(text)
@@ -59,7 +51,7 @@ def test_units_in_a_toml_file_are_converted_once(tmp_path):
 
 def test_run_prints_summary_and_writes_netcdf_and_plot(tmp_path, capsys, monkeypatch):
     nc, png = tmp_path / "r.nc", tmp_path / "r.png"
-    code, out, err = _run(["run", "--set", "track.length=40", "--set", "solver.duration=0.05",
+    code, out, err = run_cli(["run", "--set", "track.length=40", "--set", "solver.duration=0.05",
                            "--set", "vehicle.start_position=2", "--out", str(nc),
                            "--plot", str(png), "-q"], capsys, monkeypatch)  # fmt: skip
     assert code == 0, err

@@ -51,24 +51,22 @@ def test_consistent_mass_kinetic_energy_of_rigid_motions():
     assert np.all(np.linalg.eigvalsh(m) > 0)
 
 
+def _gauss(outer, points):
+    """Integral over the element of outer(f(xi), f(xi)) dx by Gauss-Legendre quadrature."""
+    xg, wg = np.polynomial.legendre.leggauss(points)
+    return sum(w * np.outer(outer((x + 1) / 2, L), outer((x + 1) / 2, L)) * L / 2
+               for x, w in zip(xg, wg, strict=True))  # fmt: skip
+
+
 def test_layer_matrix_is_work_equivalent_integral_of_shape_functions():
     """S_e = k int N^T N dx, checked by 8-point Gauss quadrature (exact for degree 6)."""
     k = 4.0e7
-    xg, wg = np.polynomial.legendre.leggauss(8)
-    integral = sum(
-        w * np.outer(hermite_shape((x + 1) / 2, L), hermite_shape((x + 1) / 2, L)) * L / 2
-        for x, w in zip(xg, wg, strict=True)
-    )
-    np.testing.assert_allclose(layer_matrix(k, L), k * integral, rtol=1e-12)
+    np.testing.assert_allclose(layer_matrix(k, L), k * _gauss(hermite_shape, 8), rtol=1e-12)
 
 
 def test_stiffness_is_integral_of_curvature_products():
     """K_e = EI int N''^T N'' dx, by Gauss quadrature (exact for degree 2)."""
-    xg, wg = np.polynomial.legendre.leggauss(3)
-    integral = sum(
-        w * np.outer(hermite_curvature((x + 1) / 2, L), hermite_curvature((x + 1) / 2, L)) * L / 2
-        for x, w in zip(xg, wg, strict=True)
-    )
+    integral = _gauss(hermite_curvature, 3)
     np.testing.assert_allclose(beam_stiffness(EI, L), EI * integral, rtol=1e-12)
 
 

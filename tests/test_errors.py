@@ -11,11 +11,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import slabtrack
-from slabtrack import cli
 from slabtrack.checks import PhysicsWarning, physics_warnings
 from slabtrack.config import ConfigError
 
-from .conftest import small_config
+from .conftest import run_cli, small_config
 
 SHORT = ["--set", "solver.duration=0.002"]
 
@@ -98,37 +97,29 @@ def _bad_inputs(tmp_path):
     ]
 
 
-def _run_cli(args, capsys, monkeypatch):
-    monkeypatch.setattr(sys, "argv", ["slabtrack", *args])
-    with pytest.raises(SystemExit) as exc:
-        cli.main()
-    captured = capsys.readouterr()
-    return exc.value.code, captured.out, captured.err
-
-
 def test_at_least_forty_distinct_bad_inputs(tmp_path, capsys, monkeypatch):
     """Each: exit status 2, no traceback, the message names the offending key."""
     cases = _bad_inputs(tmp_path)
     assert len(cases) >= 40
     failures = []
     for args, key in cases:
-        code, out, err = _run_cli(["run", *SHORT, *args, "-q"], capsys, monkeypatch)
+        code, out, err = run_cli(["run", *SHORT, *args, "-q"], capsys, monkeypatch)
         if code != 2 or "Traceback" in err + out or key not in err:
             failures.append((args, key, code, err[-300:]))
     assert not failures, failures
 
 
 def test_unknown_key_suggests_the_right_one(capsys, monkeypatch):
-    code, _, err = _run_cli(["run", "--set", "bearings.stifness=5e7"], capsys, monkeypatch)
+    code, _, err = run_cli(["run", "--set", "bearings.stifness=5e7"], capsys, monkeypatch)
     assert code == 2 and "did you mean 'stiffness'" in err
 
 
 def test_existing_output_is_not_overwritten_without_force(tmp_path, capsys, monkeypatch):
     target = tmp_path / "run.nc"
     target.write_text("keep me")
-    code, _, err = _run_cli(["run", *SHORT, "--out", str(target), "-q"], capsys, monkeypatch)
+    code, _, err = run_cli(["run", *SHORT, "--out", str(target), "-q"], capsys, monkeypatch)
     assert code == 2 and "--force" in err and target.read_text() == "keep me"
-    code, _, _ = _run_cli(["run", *SHORT, "--out", str(target), "--force", "-q"], capsys,
+    code, _, _ = run_cli(["run", *SHORT, "--out", str(target), "--force", "-q"], capsys,
                           monkeypatch)  # fmt: skip
     assert code == 0 and target.read_bytes()[:3] == b"\x89HD"
 
@@ -141,7 +132,7 @@ def test_failed_run_exits_1_and_keeps_what_was_computed(tmp_path, capsys, monkey
     target = tmp_path / "partial.nc"
     args = ["run", "--set", "solver.max_iterations=1", "--set", 'irregularity.type="harmonic"',
             "--set", "irregularity.amplitude=1e-4", "--out", str(target), "-q"]  # fmt: skip
-    code, _, err = _run_cli(args, capsys, monkeypatch)
+    code, _, err = run_cli(args, capsys, monkeypatch)
     assert code == 1 and "Traceback" not in err
     assert "did not converge" in err and "t = " in err and "x = " in err
     assert "solver.max_iterations" in err

@@ -167,6 +167,26 @@ def back_substitution(factor: np.ndarray, y: np.ndarray, x: np.ndarray) -> None:
         x[i] = (y[i] - acc - factor[i + 1, 1] * x[i + 1]) * factor[i, 0]
 
 
+@njit(cache=True, fastmath=_FAST, inline="always")
+def _band_row(a_full, x, b_full, y, i, n):  # noqa: ANN001, ANN202
+    """Row i of ``A x + B y`` in full-band storage (clipped at the matrix edges)."""
+    full = a_full.shape[1]
+    bw = (full - 1) // 2
+    o = i - bw
+    s = 0.0
+    if bw <= i < n - bw:
+        a = a_full[i]
+        b = b_full[i]
+        xs = x[o : o + full]
+        ys = y[o : o + full]
+        for k in range(full):
+            s += a[k] * xs[k] + b[k] * ys[k]
+    else:
+        for k in range(max(0, -o), min(full, n - o)):
+            s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
+    return s
+
+
 @njit(cache=True, fastmath=_FAST)
 def band_matvec2(
     a_full: np.ndarray, x: np.ndarray, b_full: np.ndarray, y: np.ndarray, out: np.ndarray
@@ -176,22 +196,9 @@ def band_matvec2(
     Interior rows take whole contiguous slices (the loop vectorises); the
     first and last ``bw`` rows are clipped to the matrix.
     """
-    n, width = a_full.shape
-    bw = (width - 1) // 2
+    n = a_full.shape[0]
     for i in range(n):
-        o = i - bw
-        s = 0.0
-        if bw <= i < n - bw:
-            a = a_full[i]
-            b = b_full[i]
-            xs = x[o : o + width]
-            ys = y[o : o + width]
-            for k in range(width):
-                s += a[k] * xs[k] + b[k] * ys[k]
-        else:
-            for k in range(max(0, -o), min(width, n - o)):
-                s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
-        out[i] = s
+        out[i] = _band_row(a_full, x, b_full, y, i, n)
 
 
 @njit(cache=True, fastmath=_FAST)
@@ -211,21 +218,8 @@ def forward_substitution_matvec(
     comes almost free next to the latency-bound substitution.
     """
     n, width = factor.shape
-    full = a_full.shape[1]
-    bw = (full - 1) // 2
     for i in range(n):
-        o = i - bw
-        s = extra[i]
-        if bw <= i < n - bw:
-            a = a_full[i]
-            b = b_full[i]
-            xs = x[o : o + full]
-            ys = y[o : o + full]
-            for k in range(full):
-                s += a[k] * xs[k] + b[k] * ys[k]
-        else:
-            for k in range(max(0, -o), min(full, n - o)):
-                s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
+        s = extra[i] + _band_row(a_full, x, b_full, y, i, n)
         kmax = min(width - 1, i)
         acc = 0.0
         for k in range(2, kmax + 1):
