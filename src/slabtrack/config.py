@@ -47,15 +47,8 @@ class ConfigError(ValueError):
         super().__init__("invalid configuration:\n  " + "\n  ".join(lines))
 
 
-class _Unit:
-    """Metadata marker carrying a field's SI unit (read by the TOML writer)."""
-
-    def __init__(self, unit: str):
-        self.unit = unit
-
-
 def _quantity(unit: str) -> Any:
-    return Annotated[float, _Unit(unit), BeforeValidator(partial(to_si, unit=unit))]
+    return Annotated[float, BeforeValidator(partial(to_si, unit=unit))]
 
 
 def _quantity_list(unit: str) -> Any:
@@ -64,7 +57,7 @@ def _quantity_list(unit: str) -> Any:
             raise ValueError(f"expected a list of quantities in {unit}, got {values!r}")
         return [to_si(v, unit) for v in values]
 
-    return Annotated[list[float], _Unit(unit), BeforeValidator(convert)]
+    return Annotated[list[float], BeforeValidator(convert)]
 
 
 Length = _quantity("m")

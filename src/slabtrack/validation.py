@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 import time
 import warnings
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -303,11 +303,6 @@ def harmonic_load_check(
         "fe_peak_mm": float(np.abs(fe).max() * 1e3),
         "semi_analytic_peak_mm": float(peak * 1e3),
     }
-
-
-def as_dict(row: SpeedRow) -> dict:
-    """A row as plain data."""
-    return asdict(row)
 
 
 def _validate_speed_task(args: tuple) -> SpeedRow:
