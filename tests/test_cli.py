@@ -1,6 +1,5 @@
 """The command line and the configuration round trip (issue 2)."""
 
-
 import pytest
 import xarray as xr
 

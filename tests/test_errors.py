@@ -94,6 +94,19 @@ def _bad_inputs(tmp_path):
         ),
         (["--set", 'pads.layout="discrete"', "--set", "pads.offset=80"], "pads.offset"),
         (["--set", "track.length=true"], "track.length"),
+        (["--set", "track.element_length=1e-6"], "track.element_length"),
+        (["--set", "solver.time_step=1e-13"], "solver.time_step"),
+        (
+            [
+                "--set",
+                "solver.duration=50",
+                "--set",
+                "vehicle.speed=0",
+                "--set",
+                "solver.time_step=1e-8",
+            ],
+            "solver.time_step",
+        ),
     ]
 
 

@@ -524,7 +524,52 @@ def _consistency_problems(cfg: SimulationConfig) -> list[tuple[str, Any, str]]:
                 f"must be at least solver.time_step = {cfg.solver.time_step} s (or 0)",
             )
         )
+    if not p:
+        p += _size_problems(cfg)
     return p
+
+
+MAX_ELEMENTS = 200_000
+"""Largest mesh accepted (800 000 track DOFs)."""
+
+MAX_STEPS = 10**9
+"""Largest number of time steps accepted for one run."""
+
+MAX_OUTPUT_BYTES = 4 * 2**30
+"""Largest size of the stored time histories of one run."""
+
+
+def _size_problems(cfg: SimulationConfig) -> list[tuple[str, Any, str]]:
+    """Runs too large to be meant: the mesh, the number of steps, the stored output."""
+    trk = cfg.track
+    if trk.length / trk.element_length > MAX_ELEMENTS:
+        return [(
+            "track.element_length", trk.element_length,
+            f"gives {trk.length / trk.element_length:.3g} elements on the {trk.length:g} m "
+            f"track; at most {MAX_ELEMENTS} are allowed",
+        )]  # fmt: skip
+    try:
+        duration = cfg.duration
+        steps = duration / cfg.solver.time_step
+    except (ZeroDivisionError, OverflowError):
+        steps = math.inf
+    if not math.isfinite(steps) or steps > MAX_STEPS:
+        return [(
+            "solver.time_step", cfg.solver.time_step,
+            f"the run would take {steps:.3g} steps (duration / time step); at most "
+            f"{MAX_STEPS:.0e} are allowed: use a larger time step or a shorter run",
+        )]  # fmt: skip
+    every = max(1.0, cfg.output.sample_interval / cfg.solver.time_step)
+    wheels = 4 * cfg.vehicle.count if cfg.vehicle.model == "manchester" else 0
+    per_sample = 8 * (12 * len(cfg.sensors) + 1 + wheels + 2 * 10 * (wheels // 4))
+    size = (steps / every + 1) * per_sample
+    if size > MAX_OUTPUT_BYTES:
+        return [(
+            "output.sample_interval", cfg.output.sample_interval,
+            f"storing {steps / every:.3g} samples would need {size / 2**30:.1f} GiB (at most "
+            f"{MAX_OUTPUT_BYTES / 2**30:.0f}): sample less often",
+        )]  # fmt: skip
+    return []
 
 
 def _csv_problems(file: str, rear: float, front_end: float) -> list[tuple[str, Any, str]]:
