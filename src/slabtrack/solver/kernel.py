@@ -47,6 +47,22 @@ def hermite_at(xi: float, length: float, out: np.ndarray) -> None:
 
 
 @njit(cache=True)
+def _element_at(x: float, length: float, n_el: int) -> int:
+    """Index of the element holding position x (clamped to the track)."""
+    return min(max(int(x / length), 0), n_el - 1)
+
+
+@njit(cache=True)
+def _add_point_force(out, x, force, length, rail_el, shape):  # noqa: ANN001, ANN202
+    """out += force N(x)^T on the rail DOFs of the element at x; returns the element."""
+    e = _element_at(x, length, rail_el.shape[0])
+    hermite_at((x - e * length) / length, length, shape)
+    for q in range(4):
+        out[rail_el[e, q]] += force * shape[q]
+    return e
+
+
+@njit(cache=True)
 def solve_dense(a: np.ndarray, b: np.ndarray, m: int) -> None:
     """Solve the leading m x m system ``a x = b`` in place (partial pivoting); b <- x."""
     for col in range(m):
@@ -267,6 +283,7 @@ def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorde
     vt = np.empty(n + 1)
     rhs = np.zeros(n + 1)
     extra = np.zeros(n + 1)
+    touched = np.zeros(2 * load_x0.shape[0] + nw, dtype=np.int64)
     unew = np.zeros(n + 1)
     ys = np.zeros((nw, n + 1))
     starts = np.zeros(nw, dtype=np.int64)
@@ -299,40 +316,27 @@ def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorde
         # 1. track free increment (incremental form: Keff du = dF + M(..) + C(..)), forward half
         amp_new = math.cos(load_omega * t)
         amp_old = math.cos(load_omega * (t - dt))
+        n_touched = 0
         for p in range(load_x0.shape[0]):
             for side in range(2):
                 x = load_x0[p] + speed * (t - side * dt)
-                if x < 0.0 or x > track_length:
-                    continue
-                e = min(int(x / length), n_el - 1)
-                hermite_at((x - e * length) / length, length, shape)
-                f = load_p[p] * (amp_new if side == 0 else -amp_old)
-                for q in range(4):
-                    extra[rail_el[e, q]] += f * shape[q]
+                if 0.0 <= x <= track_length:
+                    f = load_p[p] * (amp_new if side == 0 else -amp_old)
+                    touched[n_touched] = _add_point_force(extra, x, f, length, rail_el, shape)
+                    n_touched += 1
         for k in range(nw):  # remove the contact forces of t_n at their positions
             x = wheel_x0[k] + speed * (t - dt)
-            e = min(max(int(x / length), 0), n_el - 1)
-            hermite_at((x - e * length) / length, length, shape)
-            for q in range(4):
-                extra[rail_el[e, q]] -= force[k] * shape[q]
+            touched[n_touched] = _add_point_force(extra, x, -force[k], length, rail_el, shape)
+            n_touched += 1
         extra[n] = 0.0
         forward_substitution_matvec(factor, m_full, ut, c_full, vt, extra, rhs)
-        for p in range(load_x0.shape[0]):  # the load terms are sparse: clear them again
-            for side in range(2):
-                x = load_x0[p] + speed * (t - side * dt)
-                if 0.0 <= x <= track_length:
-                    e = min(int(x / length), n_el - 1)
-                    for q in range(4):
-                        extra[rail_el[e, q]] = 0.0
-        for k in range(nw):
-            x = wheel_x0[k] + speed * (t - dt)
-            e = min(max(int(x / length), 0), n_el - 1)
+        for j in range(n_touched):  # the load terms are sparse: clear them again
             for q in range(4):
-                extra[rail_el[e, q]] = 0.0
+                extra[rail_el[touched[j], q]] = 0.0
         # 2. wheel compliances; rail under each wheel before the increment
         for k in range(nw):
             x = wheel_x0[k] + speed * t
-            e = min(max(int(x / length), 0), n_el - 1)
+            e = _element_at(x, length, n_el)
             hermite_at((x - e * length) / length, length, shape)
             w_old = 0.0
             for q in range(4):
