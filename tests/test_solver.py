@@ -13,9 +13,11 @@ from slabtrack.solver.banded import (
     cholesky_rows,
     forward_substitution,
     forward_substitution_decaying,
+    forward_substitution_matvec,
     full_band,
 )
 from slabtrack.solver.driver import Simulation, newmark_constants
+from slabtrack.solver.kernel import back_substitution_update
 from slabtrack.track import assemble_track
 
 from .conftest import small_config
@@ -74,6 +76,55 @@ def test_banded_cholesky_substitutions_match_scipy(kernel):
         out[:-1], track.mass @ b + track.stiffness @ (2 * b), rtol=1e-12,
         atol=1e-12 * np.abs(track.stiffness @ b).max(),
     )  # fmt: skip
+
+
+def test_fused_sweeps_match_their_plain_parts():
+    """The step loop's fused sweeps do what the plain routines do in sequence:
+    forward substitution of (M x + C y + extra), and back substitution followed by
+    the Newmark update (to rounding, 1e-13 of each vector's size)."""
+    cfg = small_config(**{"slab.segment_length": 6.0, "track.length": 36.0})
+    track = assemble_track(cfg)
+    nm = newmark_constants(1e-4)
+    a = track.stiffness + nm[0] * track.mass + nm[1] * track.damping
+    bw = bandwidth(a)
+    factor = cholesky_rows(a, bw)
+    m_full, c_full = full_band(track.mass, bw), full_band(track.damping, bw)
+    n = a.shape[0]
+    rng = np.random.default_rng(3)
+    x, y, extra = (np.append(rng.standard_normal(n), 0.0) for _ in range(3))
+    fused = np.zeros(n + 1)
+    forward_substitution_matvec(factor, m_full, x, c_full, y, extra, fused)
+    plain = np.zeros(n + 1)
+    band_matvec2(m_full, x, c_full, y, plain)
+    plain[:n] += extra[:n]
+    forward_substitution(factor, plain, plain, 0)
+    np.testing.assert_allclose(fused[:n], plain[:n], rtol=0, atol=1e-13 * np.abs(plain).max())
+
+    u, v, acc = (np.append(rng.standard_normal(n), 0.0) for _ in range(3))
+    z = np.append(rng.standard_normal(n), 0.0)
+    found_k, found_c = (
+        np.append(track.foundation_stiffness, 0),
+        np.append(track.foundation_damping, 0),
+    )
+    du_ref = np.zeros(n + 1)
+    back_substitution(factor, z, du_ref)
+    a_ref = nm[0] * du_ref - nm[2] * v - nm[3] * acc
+    v_ref = nm[1] * du_ref - nm[4] * v - nm[5] * acc
+    u_ref = u + du_ref
+    ut, vt, du = np.zeros(n + 1), np.zeros(n + 1), np.zeros(n + 1)
+    biggest, fsum = back_substitution_update(
+        factor, z, du, u, v, acc, ut, vt, found_k, found_c, nm
+    )
+    for got, ref in (
+        (du, du_ref),
+        (u, u_ref),
+        (v, v_ref),
+        (acc, a_ref),
+        (ut, nm[2] * v_ref + (1 + nm[3]) * a_ref),
+    ):
+        np.testing.assert_allclose(got[:n], ref[:n], rtol=0, atol=1e-13 * np.abs(ref).max())
+    assert biggest == pytest.approx(np.abs(u_ref[:n]).max(), rel=1e-13)
+    assert fsum == pytest.approx(found_k @ u_ref + found_c @ v_ref, rel=1e-12)
 
 
 def test_decaying_forward_substitution_is_exact_to_rounding():
