@@ -8,7 +8,6 @@ import scipy.sparse.linalg as spla
 import slabtrack
 from slabtrack.solver.banded import (
     back_substitution,
-    band_matvec2,
     bandwidth,
     cholesky_rows,
     forward_substitution,
@@ -69,13 +68,6 @@ def test_banded_cholesky_substitutions_match_scipy(kernel):
     full[s] = 1.0
     fwd(factor, full, full, 0)
     np.testing.assert_allclose(e, full, rtol=0, atol=1e-15 * np.abs(full).max())
-    out = np.empty(len(b) + 1)
-    matvec = band_matvec2 if kernel == "compiled" else band_matvec2.py_func
-    matvec(full_band(track.mass, bw), b, full_band(track.stiffness, bw), 2 * b, out)
-    np.testing.assert_allclose(
-        out[:-1], track.mass @ b + track.stiffness @ (2 * b), rtol=1e-12,
-        atol=1e-12 * np.abs(track.stiffness @ b).max(),
-    )  # fmt: skip
 
 
 def test_fused_sweeps_match_their_plain_parts():
@@ -95,8 +87,7 @@ def test_fused_sweeps_match_their_plain_parts():
     fused = np.zeros(n + 1)
     forward_substitution_matvec(factor, m_full, x, c_full, y, extra, fused)
     plain = np.zeros(n + 1)
-    band_matvec2(m_full, x, c_full, y, plain)
-    plain[:n] += extra[:n]
+    plain[:n] = track.mass @ x[:n] + track.damping @ y[:n] + extra[:n]  # scipy, not the band
     forward_substitution(factor, plain, plain, 0)
     np.testing.assert_allclose(fused[:n], plain[:n], rtol=0, atol=1e-13 * np.abs(plain).max())
 
@@ -429,3 +420,31 @@ def test_csv_profile_is_read_relative_to_the_config_file(tmp_path):
     res = slabtrack.simulate(slabtrack.load_config(tmp_path / "run.toml"))
     force = res.dataset.contact_force.values
     assert res.success and force.max() - force.min() > 1e3
+
+
+def test_long_track_state_has_no_subnormal_numbers_and_flushing_changes_nothing():
+    """On a 2000 m track the static tail far from the train decays below 1e-308;
+    subnormal numbers made the loop 3.5x slower per DOF, so the loop flushes
+    entries below banded.UNDERFLOW (1e-200) to zero.  Invariant: no subnormal
+    entry in the state, before or after stepping.  And the flush is invisible: the
+    first 20 ms on 2000 m equal those on 400 m (the far end is 1e-80 away in the
+    track's static decay) to 1e-12 of each peak."""
+    tiny = np.finfo(float).tiny
+    runs = {}
+    for length in (400.0, 2000.0):
+        cfg = small_config(
+            **{"track.length": length, "solver.duration": 0.02, "output.sensors": [15.0]}
+        )
+        sim = Simulation(cfg)
+        states = [np.abs(x) for x in (sim.u, sim.v, sim.a)]
+        assert sim.advance(1 << 30)
+        states += [np.abs(x) for x in (sim.u, sim.v, sim.a)]
+        for x in states:
+            assert not np.any((x > 0) & (x < tiny))
+        runs[length] = sim.raw()
+    if not np.any(np.abs(runs[2000.0].vehicle_state) > 0):
+        pytest.fail("no response")
+    for name in ("probes", "contact_force", "vehicle_state", "foundation"):
+        short, long_ = getattr(runs[400.0], name), getattr(runs[2000.0], name)
+        peak = np.abs(long_).max()
+        np.testing.assert_allclose(short, long_, rtol=0, atol=1e-12 * peak, err_msg=name)

@@ -72,6 +72,16 @@ def cholesky_rows(matrix: sp.spmatrix, bw: int) -> np.ndarray:
 
 _FAST = {"reassoc", "contract"}
 
+UNDERFLOW = 1e-200
+"""Magnitude below which the step loop sets a track quantity to exactly zero.
+
+Far from the loads the response decays exponentially along the track; on a long
+track it would pass through subnormal numbers, which cost about a hundred normal
+operations each on x86.  Measured: a 2000 m track ran 3.5 times slower per DOF
+than an 800 m one until these entries were flushed.  1e-200 (in SI units) is
+far below anything physical and far enough above the subnormal range (2.2e-308)
+that no product of the flushed values with matrix entries reaches it."""
+
 
 @njit(cache=True, fastmath=_FAST)
 def forward_substitution(factor: np.ndarray, b: np.ndarray, y: np.ndarray, start: int) -> None:
@@ -167,40 +177,6 @@ def back_substitution(factor: np.ndarray, y: np.ndarray, x: np.ndarray) -> None:
         x[i] = (y[i] - acc - factor[i + 1, 1] * x[i + 1]) * factor[i, 0]
 
 
-@njit(cache=True, fastmath=_FAST, inline="always")
-def _band_row(a_full, x, b_full, y, i, n):  # noqa: ANN001, ANN202
-    """Row i of ``A x + B y`` in full-band storage (clipped at the matrix edges)."""
-    full = a_full.shape[1]
-    bw = (full - 1) // 2
-    o = i - bw
-    s = 0.0
-    if bw <= i < n - bw:
-        a = a_full[i]
-        b = b_full[i]
-        xs = x[o : o + full]
-        ys = y[o : o + full]
-        for k in range(full):
-            s += a[k] * xs[k] + b[k] * ys[k]
-    else:
-        for k in range(max(0, -o), min(full, n - o)):
-            s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
-    return s
-
-
-@njit(cache=True, fastmath=_FAST)
-def band_matvec2(
-    a_full: np.ndarray, x: np.ndarray, b_full: np.ndarray, y: np.ndarray, out: np.ndarray
-) -> None:
-    """``out[:n] = A x + B y`` for banded A, B of equal width in full-band storage.
-
-    Interior rows take whole contiguous slices (the loop vectorises); the
-    first and last ``bw`` rows are clipped to the matrix.
-    """
-    n = a_full.shape[0]
-    for i in range(n):
-        out[i] = _band_row(a_full, x, b_full, y, i, n)
-
-
 @njit(cache=True, fastmath=_FAST)
 def forward_substitution_matvec(
     factor: np.ndarray,
@@ -215,15 +191,28 @@ def forward_substitution_matvec(
 
     Each row's product terms do not depend on the substitution's chain of
     results, so the processor overlaps them with it: the matrix-vector product
-    comes almost free next to the latency-bound substitution.
+    comes almost free next to the latency-bound substitution.  Entries below
+    :data:`UNDERFLOW` are set to zero.
     """
     n, width = factor.shape
+    full = a_full.shape[1]
+    bw = (full - 1) // 2
     for i in range(n):
-        s = extra[i] + _band_row(a_full, x, b_full, y, i, n)
+        # the product row, written out: a helper function here (inlined or not) and
+        # slicing the rows into views both made this loop 2-4 times slower (measured)
+        o = i - bw
+        s = extra[i]
+        if bw <= i < n - bw:
+            for k in range(full):
+                s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
+        else:
+            for k in range(max(0, -o), min(full, n - o)):
+                s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
         kmax = min(width - 1, i)
         acc = 0.0
         for k in range(2, kmax + 1):
             acc += factor[i, k] * z[i - k]
         if kmax >= 1:
             s = s - acc - factor[i, 1] * z[i - 1]
-        z[i] = s * factor[i, 0]
+        s *= factor[i, 0]
+        z[i] = s if abs(s) >= UNDERFLOW else 0.0

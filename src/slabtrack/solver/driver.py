@@ -19,7 +19,7 @@ from ..contact import hertz_coefficient
 from ..irregularity import make_profile
 from ..track import TrackModel, assemble_track
 from ..vehicle import VehicleModel, build_vehicle
-from .banded import bandwidth, cholesky_rows, full_band
+from .banded import UNDERFLOW, bandwidth, cholesky_rows, full_band
 from .kernel import EXPLODED, NEWTON_FAILED, NOT_FINITE, OK, run_steps
 from .static import static_equilibrium
 
@@ -177,6 +177,8 @@ class Simulation:
             self.veh_k = np.zeros((10, 10))
             self.wheel_local = np.zeros(4, dtype=np.int64)
             delta_ref = 1.0
+        for x in (self.u, self.v, self.a):  # no subnormal numbers (see banded.UNDERFLOW)
+            x[np.abs(x) < UNDERFLOW] = 0.0
         self.z = static.vehicle.copy()
         self.zd, self.zdd = z_rate, np.zeros_like(self.z)
         if vehicle is not None:

@@ -27,7 +27,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .banded import forward_substitution_decaying, forward_substitution_matvec
+from .banded import UNDERFLOW, forward_substitution_decaying, forward_substitution_matvec
 
 WHEEL_CUTOFF = 1e-20
 """Relative size below which a wheel's influence vector y_k is taken as decayed."""
@@ -219,7 +219,8 @@ def _foundation_force(u, v, found_k, found_c, n):  # noqa: ANN001, ANN202
 def back_substitution_update(factor, z, du, u, v, a, ut, vt, found_k, found_c, nm):  # noqa: ANN001, ANN201
     """``du = L^-T z`` and, row by row as each ``du[i]`` is known, the Newmark update
     of u, v, a, the next step's M and C multiplicands ut, vt, and the foundation
-    force (the update overlaps the latency-bound substitution).
+    force (the update overlaps the latency-bound substitution).  Increments and
+    states below :data:`~slabtrack.solver.banded.UNDERFLOW` are set to zero.
 
     Returns (max |u|, foundation force); the force is NaN if any state is.
     """
@@ -236,10 +237,14 @@ def back_substitution_update(factor, z, du, u, v, a, ut, vt, found_k, found_c, n
         if kmax >= 1:
             s -= factor[i + 1, 1] * du[i + 1]
         d = s * factor[i, 0]
+        d = d if abs(d) >= UNDERFLOW else 0.0
         du[i] = d
         anew = a1 * d - a3 * v[i] - a4 * a[i]
         vnew = a2 * d - a5 * v[i] - a6 * a[i]
         unew = u[i] + d
+        anew = anew if abs(anew) >= UNDERFLOW else 0.0
+        vnew = vnew if abs(vnew) >= UNDERFLOW else 0.0
+        unew = unew if abs(unew) >= UNDERFLOW else 0.0
         u[i] = unew
         v[i] = vnew
         a[i] = anew
