@@ -10,7 +10,8 @@ asserted: the figures go in the README's Performance section.
    OpenSeesPy (``benchmarks/opensees_twin.py``; skipped when openseespy does not
    import);
 3. scaling: time per step against DOFs (track length 50 .. 2000 m) and against
-   the number of vehicles (1 .. 8);
+   the number of vehicles (1 .. 8) -- run before (2), since numba code in a
+   process that has loaded OpenSeesPy runs about 2x slower;
 4. the default 36-case sweep, wall time with 1 and 2 workers (cluster start
    included);
 5. ``slabtrack run`` as a whole process, first call (empty numba cache) and
@@ -121,7 +122,7 @@ def opensees_comparison(repeats: int) -> dict:
     }
 
 
-def scaling(quick: bool) -> dict:
+def scaling(quick: bool, repeats: int) -> dict:
     lengths = [50.0, 200.0, 800.0] if quick else [50.0, 200.0, 800.0, 2000.0]
     steps = 2000
     out_len = []
@@ -133,7 +134,7 @@ def scaling(quick: bool) -> dict:
                 "output.sample_interval": 1e-2,
             }  # fmt: skip
         )
-        t, n, sim = _median_advance(cfg, 3)
+        t, n, sim = _median_advance(cfg, repeats)
         out_len.append({"track_length": length, "dofs": sim.track.n_dofs,
                         "microseconds_per_step": 1e6 * t / n,
                         "nanoseconds_per_dof_step": 1e9 * t / n / sim.track.n_dofs})  # fmt: skip
@@ -148,7 +149,7 @@ def scaling(quick: bool) -> dict:
                 "output.sample_interval": 1e-2,
             }  # fmt: skip
         )
-        t, n, sim = _median_advance(cfg, 3)
+        t, n, sim = _median_advance(cfg, repeats)
         out_veh.append({"vehicles": count, "wheelsets": 4 * count, "dofs": sim.track.n_dofs,
                         "microseconds_per_step": 1e6 * t / n})  # fmt: skip
     per_dof = [r["nanoseconds_per_dof_step"] for r in out_len]
@@ -226,10 +227,10 @@ def machine() -> dict:
     return info
 
 
-BENCHMARKS = {
+BENCHMARKS = {  # the OpenSeesPy comparison after every other in-process timing (see there)
     "base_case": lambda a: base_case(a.repeats),
+    "scaling": lambda a: scaling(a.quick, a.repeats),
     "opensees": lambda a: opensees_comparison(a.repeats),
-    "scaling": lambda a: scaling(a.quick),
     "sweep": lambda a: sweep(),
     "whole_process": lambda a: whole_process(),
     "memory": lambda a: memory(),

@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, uintp
 
 from .banded import UNDERFLOW, forward_substitution_decaying, forward_substitution_matvec
 
@@ -228,14 +228,17 @@ def back_substitution_update(factor, z, du, u, v, a, ut, vt, found_k, found_c, n
     n, width = factor.shape
     biggest = 0.0
     fsum = 0.0
+    f_flat, w = factor.reshape(-1), uintp(width)
     for i in range(n - 1, -1, -1):
-        kmax = min(width - 1, n - 1 - i)
-        acc = 0.0
-        for k in range(2, kmax + 1):
-            acc += factor[i + k, k] * du[i + k]
-        s = z[i] - acc
-        if kmax >= 1:
-            s -= factor[i + 1, 1] * du[i + 1]
+        s = z[i]
+        if i < n - width + 1:  # unsigned flat indices: no wrap-around (see banded)
+            iu, acc = uintp(i), 0.0
+            for k in range(uintp(2), w):
+                acc += f_flat[iu * w + k * (w + uintp(1))] * du[iu + k]
+            s = s - acc - factor[i + 1, 1] * du[i + 1]
+        else:
+            for k in range(1, n - i):
+                s -= factor[i + k, k] * du[i + k]
         d = s * factor[i, 0]
         d = d if abs(d) >= UNDERFLOW else 0.0
         du[i] = d
