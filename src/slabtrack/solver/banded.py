@@ -6,9 +6,14 @@ and every step reuses the factor through the compiled substitutions below.
 
 Row storage used throughout: ``rows[i, k] = A[i, i - k]`` for ``k = 0..bw``
 (the lower band, one matrix row per array row, contiguous in memory).  The
-Cholesky factor keeps the *reciprocal* of its diagonal in column 0, so the
-substitutions multiply instead of divide.  The matrix-vector product uses the
-full band, ``full[i, bw + k] = A[i, i + k]`` for ``k = -bw..bw``.
+Cholesky factor ``A = L L^T`` is kept as two unit-diagonal row arrays,
+``factor[0][i, k] = L[i, i-k] / L[i, i]`` for the forward sweep and
+``factor[1][i, k] = L[i+k, i] / L[i, i]`` for the backward one, each with
+``1 / L[i, i]`` in column 0: every row of either substitution is then
+``x_i = b_i / L_ii - sum_k f[i, k] x_(i -+ k)``, one fused multiply-add per row on
+the chain from one row to the next instead of a multiply-add and a multiply.
+The matrix-vector product uses the full band, ``full[i, bw + k] = A[i, i + k]``
+for ``k = -bw..bw``.
 
 The compiled loops may reassociate sums (``fastmath`` with ``reassoc`` and
 ``contract`` only: NaN and infinity keep their IEEE meaning, so divergence is
@@ -49,8 +54,8 @@ def full_band(matrix: sp.spmatrix, bw: int) -> np.ndarray:
 
 
 def cholesky_rows(matrix: sp.spmatrix, bw: int) -> np.ndarray:
-    """Cholesky factor L (A = L L^T) of a banded SPD matrix, in row storage, with the
-    reciprocal ``1 / L[i, i]`` in column 0.
+    """Cholesky factor L (A = L L^T) of a banded SPD matrix as the two unit-diagonal
+    row arrays of the substitutions, shape (2, n, bw + 1) (see the module notes).
 
     Raises
     ------
@@ -63,10 +68,12 @@ def cholesky_rows(matrix: sp.spmatrix, bw: int) -> np.ndarray:
     for k in range(bw + 1):
         lower[k, : n - k] = rows[k:, k]
     factor = scipy.linalg.cholesky_banded(lower, lower=True, check_finite=True)
-    out = np.zeros_like(rows)
-    for k in range(bw + 1):
-        out[k:, k] = factor[k, : n - k]
-    out[:, 0] = 1.0 / out[:, 0]
+    diag = factor[0]
+    out = np.zeros((2, n, bw + 1))
+    out[:, :, 0] = 1.0 / diag
+    for k in range(1, bw + 1):
+        out[0, k:, k] = factor[k, : n - k] / diag[k:]  # L[i, i-k] / L[i, i]
+        out[1, : n - k, k] = factor[k, : n - k] / diag[: n - k]  # L[i+k, i] / L[i, i]
     return out
 
 
@@ -89,21 +96,22 @@ def forward_substitution(factor: np.ndarray, b: np.ndarray, y: np.ndarray, start
 
     ``y`` may alias ``b``.  Entries of ``y`` before ``start`` are left untouched
     and must be zero in the caller's view.  In the interior the terms that do not
-    depend on ``y[i-1]`` are summed first, which shortens the dependency chain
-    from one row to the next to two operations.
+    depend on ``y[i-1]`` are summed first, which leaves one multiply-add on the
+    chain from one row to the next.
     """
-    n, width = factor.shape
+    low = factor[0]
+    n, width = low.shape
     w1 = width - 1
     for i in range(start, min(n, start + w1)):
-        s = b[i]
+        s = b[i] * low[i, 0]
         for k in range(1, i - start + 1):
-            s -= factor[i, k] * y[i - k]
-        y[i] = s * factor[i, 0]
+            s -= low[i, k] * y[i - k]
+        y[i] = s
     for i in range(start + w1, n):
         acc = 0.0
         for k in range(2, width):
-            acc += factor[i, k] * y[i - k]
-        y[i] = (b[i] - acc - factor[i, 1] * y[i - 1]) * factor[i, 0]
+            acc += low[i, k] * y[i - k]
+        y[i] = (b[i] * low[i, 0] - acc) - low[i, 1] * y[i - 1]
 
 
 @njit(cache=True, fastmath=_FAST)
@@ -120,7 +128,8 @@ def forward_substitution_decaying(
     below the double-precision epsilon the truncation is invisible in the sums
     that use ``y``.
     """
-    n, width = factor.shape
+    low = factor[0]
+    n, width = low.shape
     start, last = n, -1
     for q in range(dofs.shape[0]):
         if dofs[q] < n:
@@ -135,9 +144,9 @@ def forward_substitution_decaying(
         for q in range(dofs.shape[0]):
             if dofs[q] == i:
                 s += values[q]
+        s *= low[i, 0]
         for k in range(1, min(width - 1, i - start) + 1):
-            s -= factor[i, k] * y[i - k]
-        s *= factor[i, 0]
+            s -= low[i, k] * y[i - k]
         y[i] = s
         biggest = max(biggest, abs(s))
     threshold = cutoff * biggest
@@ -145,8 +154,8 @@ def forward_substitution_decaying(
     for i in range(head, n):  # homogeneous recurrence, full band
         acc = 0.0
         for k in range(2, width):
-            acc += factor[i, k] * y[i - k]
-        s = -(acc + factor[i, 1] * y[i - 1]) * factor[i, 0]
+            acc += low[i, k] * y[i - k]
+        s = -acc - low[i, 1] * y[i - 1]
         y[i] = s
         if abs(s) <= threshold:
             small += 1
@@ -163,18 +172,19 @@ def forward_substitution_decaying(
 @njit(cache=True, fastmath=_FAST)
 def back_substitution(factor: np.ndarray, y: np.ndarray, x: np.ndarray) -> None:
     """Solve ``L^T x = y`` in place (``x`` may alias ``y``)."""
-    n, width = factor.shape
+    up = factor[1]
+    n, width = up.shape
     w1 = width - 1
     for i in range(n - 1, max(n - 1 - w1, -1), -1):
-        s = y[i]
+        s = y[i] * up[i, 0]
         for k in range(1, n - i):
-            s -= factor[i + k, k] * x[i + k]
-        x[i] = s * factor[i, 0]
+            s -= up[i, k] * x[i + k]
+        x[i] = s
     for i in range(n - 1 - w1, -1, -1):
         acc = 0.0
         for k in range(2, width):
-            acc += factor[i + k, k] * x[i + k]
-        x[i] = (y[i] - acc - factor[i + 1, 1] * x[i + 1]) * factor[i, 0]
+            acc += up[i, k] * x[i + k]
+        x[i] = (y[i] * up[i, 0] - acc) - up[i, 1] * x[i + 1]
 
 
 @njit(cache=True, fastmath=_FAST)
@@ -194,14 +204,15 @@ def forward_substitution_matvec(
     comes almost free next to the latency-bound substitution.  Entries below
     :data:`UNDERFLOW` are set to zero.
     """
-    n, width = factor.shape
+    low = factor[0]
+    n, width = low.shape
     full = a_full.shape[1]
     bw = (full - 1) // 2
     # Interior rows index flat views with unsigned integers: numba then drops the
     # negative-index wrap-around that turned every load into a gather (measured
     # 25 % faster).  Writing the row out here rather than in a helper, and not
     # slicing it into views, also matters: either made this loop 2-4 times slower.
-    a_flat, b_flat, f_flat = a_full.reshape(-1), b_full.reshape(-1), factor.reshape(-1)
+    a_flat, b_flat, f_flat = a_full.reshape(-1), b_full.reshape(-1), low.reshape(-1)
     for i in range(n):
         o = i - bw
         s = extra[i]
@@ -212,14 +223,13 @@ def forward_substitution_matvec(
         else:
             for k in range(max(0, -o), min(full, n - o)):
                 s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
-        acc = 0.0
+        s *= low[i, 0]
         if i >= width - 1:
-            iu, row = uintp(i), uintp(i * width)
+            iu, row, acc = uintp(i), uintp(i * width), 0.0
             for k in range(uintp(2), uintp(width)):
                 acc += f_flat[row + k] * z[iu - k]
-            s = s - acc - factor[i, 1] * z[i - 1]
+            s = (s - acc) - low[i, 1] * z[i - 1]
         else:
             for k in range(1, i + 1):
-                s -= factor[i, k] * z[i - k]
-        s *= factor[i, 0]
+                s -= low[i, k] * z[i - k]
         z[i] = s if abs(s) >= UNDERFLOW else 0.0

@@ -225,21 +225,22 @@ def back_substitution_update(factor, z, du, u, v, a, ut, vt, found_k, found_c, n
     Returns (max |u|, foundation force); the force is NaN if any state is.
     """
     a1, a2, a3, a4, a5, a6 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
-    n, width = factor.shape
+    up = factor[1]
+    n, width = up.shape
     biggest = 0.0
     fsum = 0.0
-    f_flat, w = factor.reshape(-1), uintp(width)
+    f_flat, w = up.reshape(-1), uintp(width)
     for i in range(n - 1, -1, -1):
-        s = z[i]
+        s = z[i] * up[i, 0]
         if i < n - width + 1:  # unsigned flat indices: no wrap-around (see banded)
             iu, acc = uintp(i), 0.0
             for k in range(uintp(2), w):
-                acc += f_flat[iu * w + k * (w + uintp(1))] * du[iu + k]
-            s = s - acc - factor[i + 1, 1] * du[i + 1]
+                acc += f_flat[iu * w + k] * du[iu + k]
+            s = (s - acc) - up[i, 1] * du[i + 1]
         else:
             for k in range(1, n - i):
-                s -= factor[i + k, k] * du[i + k]
-        d = s * factor[i, 0]
+                s -= up[i, k] * du[i + k]
+        d = s
         d = d if abs(d) >= UNDERFLOW else 0.0
         du[i] = d
         anew = a1 * d - a3 * v[i] - a4 * a[i]
@@ -282,7 +283,7 @@ def run_steps(first_step, n_steps, track, state, wheels, vehicle, loads, recorde
     load_x0, load_p, load_omega = loads
     found_k, found_c, sample_every = recorder[2], recorder[3], recorder[4]
     a1, a2, a3, a4, a5, a6 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
-    n = factor.shape[0]
+    n = factor.shape[1]
     n_el = rail_el.shape[0]
     nw = wheel_x0.shape[0]
     n_veh = z.shape[0] // 10
