@@ -138,12 +138,13 @@ def test_killed_sweep_resumes_to_the_same_table(tmp_path):
         time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
-    n_before = len(list(cases.glob("*.json")))
-    assert 3 <= n_before < n_cases, n_before
-    for record in cases.glob("*.json"):
+    records = [p for p in cases.glob("*.json") if not p.name.startswith(".")]  # not temps
+    assert 3 <= len(records) < n_cases, len(records)
+    for record in records:
         json.loads(record.read_text())  # every record on disk is complete (atomic)
     subprocess.run([*cmd, "--out", str(killed)], env=env, check=True,
                    stdout=subprocess.DEVNULL)  # fmt: skip
+    # exactly the records: a temporary file the kill left half-written is removed
     assert len(list(cases.glob("*.json"))) == n_cases
     full = tmp_path / "full"
     subprocess.run([*cmd, "--out", str(full)], env=env, check=True, stdout=subprocess.DEVNULL)
@@ -151,9 +152,14 @@ def test_killed_sweep_resumes_to_the_same_table(tmp_path):
 
 
 def test_completed_records_survive(tmp_path):
-    """Records are never partial: the writer goes through a temporary file."""
+    """Records are never partial: the writer goes through a temporary file, and a
+    temporary file a killed run left behind is removed when the sweep starts again."""
     study = studies.load_study(_write(tmp_path))
     out = tmp_path / "out"
+    (out / "cases").mkdir(parents=True)
+    stale = out / "cases" / ".0123abcd.x1y2.tmp.json"  # as a killed run leaves it
+    stale.write_text('{"trunc')
     studies.run_study(study, out, workers=1)
     leftovers = [p for p in Path(out / "cases").iterdir() if p.suffix != ".json"]
     assert leftovers == []
+    assert not stale.exists()

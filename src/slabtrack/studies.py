@@ -256,6 +256,8 @@ def run_study(
 
     out_dir = Path(out_dir)
     (out_dir / "cases").mkdir(parents=True, exist_ok=True)
+    for stale in (out_dir / "cases").glob(".*.tmp.json"):  # left by a killed run
+        stale.unlink(missing_ok=True)
     started = time.perf_counter()
     todo = pending_cases(study, out_dir, retry_failed)
     total = len(study.cases)
