@@ -144,6 +144,17 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
+_TEMPORARY = ".tmp"
+"""Marks the temporary files of :func:`atomic_write`: ``.<stem>.<random>.tmp<suffix>``."""
+
+
+def remove_stale_temporaries(folder: str | Path, suffix: str) -> None:
+    """Delete the temporary files :func:`atomic_write` left in ``folder`` for outputs
+    ending in ``suffix`` when its process was killed (SIGKILL skips its clean-up)."""
+    for stale in Path(folder).glob(f".*{_TEMPORARY}{suffix}"):
+        stale.unlink(missing_ok=True)
+
+
 def atomic_write(path: str | Path, write: Any, *, force: bool = True) -> Path:
     """Write a file through a temporary file in the same folder, then rename.
 
@@ -161,7 +172,7 @@ def atomic_write(path: str | Path, write: Any, *, force: bool = True) -> Path:
         raise FileExistsError(f"{path} exists; use --force to overwrite it")
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(
-        prefix=f".{path.stem}.", suffix=f".tmp{path.suffix}", dir=path.parent
+        prefix=f".{path.stem}.", suffix=f"{_TEMPORARY}{path.suffix}", dir=path.parent
     )
     os.close(fd)
     try:

@@ -254,10 +254,11 @@ def run_study(
     """
     from dask.distributed import Client, LocalCluster, as_completed
 
+    from .results import remove_stale_temporaries
+
     out_dir = Path(out_dir)
     (out_dir / "cases").mkdir(parents=True, exist_ok=True)
-    for stale in (out_dir / "cases").glob(".*.tmp.json"):  # left by a killed run
-        stale.unlink(missing_ok=True)
+    remove_stale_temporaries(out_dir / "cases", ".json")  # left by a killed run
     started = time.perf_counter()
     todo = pending_cases(study, out_dir, retry_failed)
     total = len(study.cases)

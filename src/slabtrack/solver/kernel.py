@@ -240,8 +240,7 @@ def back_substitution_update(factor, z, du, u, v, a, ut, vt, found_k, found_c, n
         else:
             for k in range(1, n - i):
                 s -= up[i, k] * du[i + k]
-        d = s
-        d = d if abs(d) >= UNDERFLOW else 0.0
+        d = s if abs(s) >= UNDERFLOW else 0.0
         du[i] = d
         anew = a1 * d - a3 * v[i] - a4 * a[i]
         vnew = a2 * d - a5 * v[i] - a6 * a[i]
