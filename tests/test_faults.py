@@ -166,14 +166,14 @@ def test_output_claimed_by_another_writer_meanwhile_is_kept(tmp_path, capsys, mo
     """Deterministic race: another writer creates --out while this run writes it.
     Its file stays as it is; this run's results go to a fallback beside it; exit 2."""
     target = tmp_path / "r.nc"
-    real = xr.Dataset.to_netcdf
+    real = outputs.write_netcdf
 
-    def racing(self, path=None, *args, **kwargs):
-        if path is not None and Path(path).parent == tmp_path and not target.exists():
+    def racing(dataset, path):
+        if Path(path).parent == tmp_path and not target.exists():
             target.write_text("the other writer's")
-        return real(self, path, *args, **kwargs)
+        return real(dataset, path)
 
-    monkeypatch.setattr(xr.Dataset, "to_netcdf", racing)
+    monkeypatch.setattr(outputs, "write_netcdf", racing)
     code, _, err = run_cli(["run", *SHORT, "--out", str(target)], capsys, monkeypatch)
     assert code == 2 and "exists" in err and "--force" in err and "Traceback" not in err
     assert target.read_text() == "the other writer's"
@@ -188,15 +188,15 @@ def test_write_failure_after_the_run_saves_a_fallback(tmp_path, capsys, monkeypa
     monkeypatch.chdir(tmp_path)
     full = tmp_path / "full"
     full.mkdir()
-    real = xr.Dataset.to_netcdf
+    real = outputs.write_netcdf
 
-    def failing(self, path=None, *args, **kwargs):
-        if path is not None and Path(path).parent == full:
+    def failing(dataset, path):
+        if Path(path).parent == full:
             Path(path).write_bytes(b"half")
             raise RuntimeError("NetCDF: HDF error")
-        return real(self, path, *args, **kwargs)
+        return real(dataset, path)
 
-    monkeypatch.setattr(xr.Dataset, "to_netcdf", failing)
+    monkeypatch.setattr(outputs, "write_netcdf", failing)
     code, _, err = run_cli(["run", *SHORT, "--out", str(full / "r.nc")], capsys, monkeypatch)
     assert code == 1 and "HDF error" in err and "Traceback" not in err
     saved = sorted(tmp_path.glob("slabtrack-complete-*.nc"))

@@ -56,7 +56,61 @@ def test_a_run_loads_neither_scipy_signal_nor_matplotlib(tmp_path):
     )
     modules = _modules_after(code)
     assert "xarray" in modules and "netCDF4" in modules  # the run did write its file
-    assert _loaded(modules, ("scipy.signal", "matplotlib")) == []
+    unneeded = ("scipy.signal", "matplotlib", "distributed", "scipy.optimize", "scipy.integrate")
+    assert _loaded(modules, unneeded) == []
+
+
+def test_write_netcdf_writes_the_file_to_netcdf_writes(tmp_path):
+    """The start-up route to NetCDF (outputs.write_netcdf: xarray's netCDF4 store without
+    to_netcdf's scheduler query) writes what ``Dataset.to_netcdf`` writes: identical data,
+    coordinates, attributes and encodings, read back; the same NetCDF-4 data model.
+    A dataset holding dask arrays takes to_netcdf's own route. Tolerance: identity."""
+    import netCDF4
+    import xarray as xr
+
+    from slabtrack.outputs import write_netcdf
+
+    ds = slabtrack.simulate(small_config()).dataset
+    assert ds.bound.dtype.kind == "U" and "vehicle_dof" in ds.coords  # strings are written
+    ours, theirs, chunked = tmp_path / "ours.nc", tmp_path / "theirs.nc", tmp_path / "dask.nc"
+    write_netcdf(ds, ours)
+    ds.to_netcdf(theirs)
+    write_netcdf(ds.chunk({"time": 7}), chunked)
+    with xr.open_dataset(ours) as a, xr.open_dataset(theirs) as b, xr.open_dataset(chunked) as c:
+        xr.testing.assert_identical(a, b)
+        xr.testing.assert_identical(c, b)
+        for name in b.variables:
+            assert a[name].encoding["dtype"] == b[name].encoding["dtype"], name
+        xr.testing.assert_identical(a, ds)
+    for path in (ours, theirs):
+        with netCDF4.Dataset(path) as nc:
+            assert nc.data_model == "NETCDF4"
+
+
+@pytest.mark.parametrize("cache", ["folder", "unusable"])
+def test_units_parse_with_and_without_pint_s_disk_cache(cache, tmp_path):
+    """pint's registry is cached on disk (XDG_CACHE_HOME/pint); a cache folder that cannot
+    be created only costs the time: the registry is then built from pint's file."""
+    home = tmp_path / "cache"
+    if cache == "unusable":
+        home.write_text("a file where the cache folder would be")
+    code = (
+        "from slabtrack.units import _registry, to_si\n"
+        "for _ in range(2):\n"
+        "    _registry.cache_clear()\n"
+        "    assert abs(to_si('80 km/h', 'm/s') - 80 / 3.6) < 1e-12\n"
+        "    assert to_si('11 t', 'kg') == 11000.0\n"
+        "print(_registry().cache_folder)"
+    )
+    env = {**os.environ, "PYTHONPATH": str(SRC), "XDG_CACHE_HOME": str(home)}
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=env)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    if cache == "folder":
+        assert proc.stdout.strip() == str(home / "pint")
+        assert list((home / "pint").glob("*.pickle"))
+    else:
+        assert proc.stdout.strip() == "None"
 
 
 def test_public_names_survive_their_submodule_imports():

@@ -6,6 +6,7 @@ otherwise end the process with a traceback instead of the CLI's exit status 130.
 
 from __future__ import annotations
 
+import gc
 import sys
 
 
@@ -16,4 +17,11 @@ def main() -> None:
     except KeyboardInterrupt:
         sys.stderr.write("interrupted\n")
         sys.exit(130)
-    cli_main()
+    try:
+        cli_main()
+    finally:
+        # The command is over and its files are closed.  Freezing the collector's
+        # objects spares the interpreter's exit a full collection over every object of
+        # numba, xarray, dask and pandas: 0.4 - 0.5 s of a `slabtrack run` here.
+        # Objects are still released by reference counting and `atexit` still runs.
+        gc.freeze()

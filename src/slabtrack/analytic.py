@@ -104,7 +104,6 @@ from typing import Literal
 import numpy as np
 from numpy.polynomial import Polynomial
 from numpy.typing import ArrayLike
-from scipy import integrate, optimize
 
 __all__ = [
     "DoubleBeam",
@@ -429,6 +428,7 @@ def _quadrature(
     with :math:`A = W(\xi) + W(-\xi)` and :math:`B = i(W(\xi) - W(-\xi))`; for a
     real (constant) load :math:`A = 2\,\mathrm{Re}\,W`, :math:`B = -2\,\mathrm{Im}\,W`.
     """
+    from scipy import integrate  # here, not at the top: 0.2 s of start-up a run does not need
 
     def transfer(x: float) -> np.ndarray:
         nums, den = symbols(x)
@@ -937,6 +937,8 @@ def max_response(beam: DoubleBeam, speed: float, load: float = 1.0) -> dict[str,
         ``slab_moment`` [N m], and for each the position of the maximum,
         ``<name>_position`` [m] (s < 0: behind the load).
     """
+    from scipy import optimize  # here, not at the top (see _quadrature)
+
     _check_finite(speed=speed, load=load)
     symbols = _double_beam_symbols(beam, speed, 0.0, load)
     try:
@@ -988,6 +990,11 @@ def critical_speeds(beam: DoubleBeam) -> np.ndarray:
     sorted by frequency, so if they cross, as they can at k1 = 0, the kink of
     the upper branch at the crossing may also count as a minimum.)
 
+    Each minimum is bracketed on 6001 points of :math:`\log\xi` over six decades
+    around the track's length scales and refined by the vertex of the parabola
+    through the three grid points: a smooth minimum to round-off (the Winkler
+    limit to 1e-9 in the tests), a kink to the grid's resolution (about 1e-3).
+
     Parameters
     ----------
     beam : DoubleBeam
@@ -1019,18 +1026,18 @@ def critical_speeds(beam: DoubleBeam) -> np.ndarray:
     scales = [(k / ei) ** 0.25 for k in (k1, k2, k1 + k2) for ei in (ei1, ei2) if k > 0]
     if not scales:
         return np.empty(0)
-    log_xi = np.linspace(np.log(min(scales) * 1e-3), np.log(max(scales) * 1e3), 6001)
+    log_xi, h = np.linspace(np.log(min(scales) * 1e-3), np.log(max(scales) * 1e3), 6001,
+                            retstep=True)  # fmt: skip
     found: list[float] = []
     for branch in (0, 1):
         c = phase_velocity(np.exp(log_xi), branch)
         for i in np.flatnonzero((c[1:-1] < c[:-2]) & (c[1:-1] <= c[2:])) + 1:
-            res = optimize.minimize_scalar(
-                lambda u, branch=branch: phase_velocity(np.exp(u), branch),
-                bounds=(log_xi[i - 1], log_xi[i + 1]),
-                method="bounded",
-                options={"xatol": 1e-12},
-            )
-            found.append(float(min(res.fun, c[i])))
+            # the vertex of the parabola through the three grid values: its abscissa
+            # is off the minimum by O(h^3), so c there is the minimum to O(h^6)
+            curvature = c[i - 1] - 2.0 * c[i] + c[i + 1]
+            step = 0.5 * h * (c[i - 1] - c[i + 1]) / curvature if curvature > 0 else 0.0
+            vertex = log_xi[i] + float(np.clip(step, -h, h))
+            found.append(float(min(phase_velocity(np.exp(np.array([vertex])), branch)[0], c[i])))
     return np.sort(np.asarray(found))
 
 

@@ -160,10 +160,16 @@ def _save_run(result, cfg, out_file: Path | None, plot: Path | None, force: bool
     file (``slabtrack-<status>-<digest>.nc``, never replacing an earlier one).
     Returns the NetCDF path (or None) and the status for the failures (0: none).
     """
-    from .outputs import OutputExistsError, atomic_write, fallback_folders, save_fallback
+    from .outputs import (
+        OutputExistsError,
+        atomic_write,
+        fallback_folders,
+        save_fallback,
+        write_netcdf,
+    )
 
     def write_nc(tmp: Path) -> None:
-        result.dataset.to_netcdf(tmp)
+        write_netcdf(result.dataset, tmp)
 
     stem = f"slabtrack-{result.status}-{cfg.digest()[:8]}"
     saved, problems, code = None, [], 0

@@ -45,7 +45,6 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy import integrate
 
 from . import bands as _bands
 
@@ -1038,6 +1037,8 @@ class RoughnessSpectrum:
         -------
         RoughnessSpectrum
         """
+        from scipy import integrate  # here: importing it costs a run 0.3 s of start-up
+
         b = _bands.wavelength_bands(shortest_cm, longest_cm)
 
         def s(om: float) -> float:

@@ -590,9 +590,9 @@ class IsolationResult:
 
     def to_netcdf(self, path: str | Path, *, force: bool = True) -> Path:
         """Save ``isolation.nc`` atomically."""
-        from .results import atomic_write
+        from .outputs import atomic_write, write_netcdf
 
-        return atomic_write(path, lambda tmp: self.dataset.to_netcdf(tmp), force=force)
+        return atomic_write(path, lambda tmp: write_netcdf(self.dataset, tmp), force=force)
 
     def write(self, out_dir: str | Path, *, force: bool = False) -> dict[str, Path]:
         """Write isolation.nc, bands.csv, the figures and report.md into ``out_dir``."""

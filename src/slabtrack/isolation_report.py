@@ -353,7 +353,7 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path) -> dict[str, Path]:
 
 def write_isolation_outputs(result, out_dir: Path, *, force: bool = False) -> dict[str, Path]:  # noqa: ANN001
     """isolation.nc, bands.csv, figures and report.md in ``out_dir``."""
-    from .results import atomic_write
+    from .outputs import atomic_write
 
     out_dir.mkdir(parents=True, exist_ok=True)
     ds = result.dataset

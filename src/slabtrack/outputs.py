@@ -196,6 +196,38 @@ def atomic_write(
     return path
 
 
+def write_netcdf(dataset: Any, path: str | Path) -> None:
+    """Write an ``xarray.Dataset`` to a NetCDF-4 file at ``path``.
+
+    The file is the one ``dataset.to_netcdf(path)`` writes: the same xarray
+    netCDF4 store, encoding and lock (``tests/test_results.py`` compares them).
+    The route skips ``to_netcdf``'s question which dask scheduler is active,
+    which imports ``dask.distributed`` (0.12 - 0.16 s of a run's start-up here); a
+    dataset holding dask arrays, or an xarray without that store, goes through
+    ``to_netcdf``.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        What to write.
+    path : str or Path
+        The file, created or replaced.
+    """
+    try:
+        from xarray.backends import NetCDF4DataStore
+        from xarray.backends.netCDF4_ import NETCDF4_PYTHON_LOCK
+    except ImportError:  # pragma: no cover - another xarray layout
+        NetCDF4DataStore = None  # noqa: N806
+    if NetCDF4DataStore is None or any(v.chunks for v in dataset.variables.values()):
+        dataset.to_netcdf(path)
+        return
+    store = NetCDF4DataStore.open(os.fspath(path), mode="w", lock=NETCDF4_PYTHON_LOCK)
+    try:
+        dataset.dump_to_store(store)
+    finally:
+        store.close()
+
+
 def check_output(
     path: str | Path | None,
     *,

@@ -309,7 +309,7 @@ def plot_any_study(table, study, metric: str, path=None):  # noqa: ANN001, ANN20
 
 def _any_study_figures(study, ok, out_dir: Path, paths: dict) -> list[str]:  # noqa: ANN001
     """A figure per metric that has values (each against every varied key)."""
-    from .results import atomic_write
+    from .outputs import atomic_write
 
     lines = ["## Figures", ""]
     written = []
@@ -367,7 +367,7 @@ def _statement_rows(table) -> list[str]:  # noqa: ANN001
 
 def write_report(study, table, out_dir: Path) -> dict[str, Path]:  # noqa: ANN001
     """Figures and ``report.md``: tables, the paper's stated changes beside ours, trends."""
-    from .results import atomic_write
+    from .outputs import atomic_write
 
     out_dir = Path(out_dir)
     ok = table[table.status == "ok"]
@@ -446,7 +446,7 @@ def plot_isolation_chart(table, path=None):  # noqa: ANN001, ANN201
 
 def _isolation_section(table, out_dir: Path, paths: dict) -> list[str]:  # noqa: ANN001
     """Design chart and a paragraph: f0 and IL 20-100 Hz against k2 and slab thickness."""
-    from .results import atomic_write
+    from .outputs import atomic_write
 
     if "insertion_loss_20_100" not in table or table["insertion_loss_20_100"].isna().all():
         return []

@@ -10,14 +10,21 @@ import numpy as np
 import xarray as xr
 
 from ._version import __version__
-from .outputs import atomic_write, remove_stale_temporaries  # noqa: F401 - re-exported
 from .solver.driver import RawRun
 
 _BOUND = ["max", "min"]
 
 
-def _var(dims: tuple[str, ...], data: np.ndarray, units: str, name: str) -> xr.Variable:
-    return xr.Variable(dims, np.asarray(data), attrs={"units": units, "long_name": name})
+def _var(dims: tuple[str, ...], data: Any, units: str, name: str) -> xr.Variable:
+    # fastpath: the data is a numpy array already, so xarray need not ask whether it is
+    # a dask array, a question that imports dask.array (0.2 s of a run's start-up)
+    return xr.Variable(dims, np.asarray(data), attrs={"units": units, "long_name": name},
+                       fastpath=True)  # fmt: skip
+
+
+def _coord(dim: str, values: Any) -> xr.Variable:
+    """An index coordinate without units (labels, counts)."""
+    return xr.Variable((dim,), np.asarray(values), fastpath=True)
 
 
 def _moment_histories(raw: RawRun) -> dict[str, xr.Variable]:
@@ -92,13 +99,13 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
         "time": _var(("time",), raw.time, "s", "time"),
         "sensor": _var(("sensor",), sensors, "m", "sensor position along the track"),
         "x": _var(("x",), track.node_x, "m", "position along the track"),
-        "bound": ("bound", _BOUND),
+        "bound": _coord("bound", _BOUND),
     }
     if raw.vehicle is not None:
         nw = len(raw.wheel_x0)
-        coords["wheel"] = ("wheel", np.arange(1, nw + 1))
-        coords["vehicle"] = ("vehicle", np.arange(1, raw.vehicle.count + 1))
-        coords["vehicle_dof"] = ("vehicle_dof", list(raw.vehicle.dof_names))
+        coords["wheel"] = _coord("wheel", np.arange(1, nw + 1))
+        coords["vehicle"] = _coord("vehicle", np.arange(1, raw.vehicle.count + 1))
+        coords["vehicle_dof"] = _coord("vehicle_dof", list(raw.vehicle.dof_names))
         data["contact_force"] = _var(
             ("time", "wheel"), raw.contact_force, "N", "wheel-rail contact force per wheelset"
         )
@@ -122,7 +129,7 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
             "m/s^2 or rad/s^2", "vehicle DOF accelerations",
         )  # fmt: skip
     elif len(raw.load_x0):
-        coords["load"] = ("load", np.arange(1, len(raw.load_x0) + 1))
+        coords["load"] = _coord("load", np.arange(1, len(raw.load_x0) + 1))
         data["load_position"] = _var(
             ("time", "load"),
             raw.load_x0[None, :] + speed * raw.time[:, None],
@@ -199,21 +206,23 @@ class Result:
         Maxima are over every time step, not only the stored samples.
         """
         ds = self.dataset
-        out = {}
+        row = {b: ds.indexes["bound"].get_loc(b) for b in _BOUND}  # numpy rows: no xarray
+        out = {}  # indexing here, which would import dask.array (start-up of `run`)
         for beam in ("rail", "slab"):
             if f"{beam}_deflection_range" not in ds:  # no slab on a direct-fixation track
                 continue
             out[f"max_{beam}_deflection"] = float(
-                ds[f"{beam}_deflection_range"].sel(bound="max")[sensor]
+                ds[f"{beam}_deflection_range"].values[row["max"], sensor]
             )
-            for bound in ("max", "min"):
+            for bound in _BOUND:
                 out[f"{bound}_{beam}_moment"] = float(
-                    ds[f"{beam}_moment_range"].sel(bound=bound)[sensor]
+                    ds[f"{beam}_moment_range"].values[row[bound], sensor]
                 )
-        out["max_foundation_force"] = float(ds.foundation_force_range.sel(bound="max"))
+        out["max_foundation_force"] = float(ds.foundation_force_range.values[row["max"]])
         if "contact_force_range" in ds:
-            out["max_contact_force"] = float(ds.contact_force_range.sel(bound="max").max())
-            out["min_contact_force"] = float(ds.contact_force_range.sel(bound="min").min())
+            forces = ds.contact_force_range.values
+            out["max_contact_force"] = float(forces[row["max"]].max())
+            out["min_contact_force"] = float(forces[row["min"]].min())
         return out
 
     def summary(self) -> list[dict[str, Any]]:
@@ -229,7 +238,9 @@ class Result:
         With ``force=False`` an existing file is never replaced, not even one
         another process creates while this one writes (``OutputExistsError``).
         """
-        return atomic_write(path, lambda tmp: self.dataset.to_netcdf(tmp), force=force,
+        from .outputs import atomic_write, write_netcdf
+
+        return atomic_write(path, lambda tmp: write_netcdf(self.dataset, tmp), force=force,
                             flag="--out")  # fmt: skip
 
     def plot(self, path: str | Path | None = None, **kwargs: Any) -> Any:

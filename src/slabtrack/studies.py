@@ -270,8 +270,8 @@ def case_path(out_dir: Path, case: Case) -> Path:
 
 
 def _write_case(out_dir: Path, case: Case, outcome: dict) -> None:
+    from .outputs import atomic_write
     from .records import record_text
-    from .results import atomic_write
 
     record = {
         "digest": case.digest,
@@ -395,8 +395,8 @@ def run_study(
     from dask.distributed import as_completed
 
     from . import cluster as dask_cluster
+    from .outputs import remove_stale_temporaries
     from .records import claim_folder
-    from .results import remove_stale_temporaries
 
     out_dir = Path(out_dir)
     if scheduler is not None:
@@ -504,7 +504,7 @@ def to_dataset(study: Study, table):  # noqa: ANN001, ANN201
 
 def write_outputs(study: Study, out_dir: str | Path) -> dict[str, Path]:
     """Table (CSV, Parquet), Dataset (NetCDF), figures and report.md in ``out_dir``."""
-    from .results import atomic_write
+    from .outputs import atomic_write, write_netcdf
 
     out_dir = Path(out_dir)
     table = collect(study, out_dir)
@@ -517,7 +517,7 @@ def write_outputs(study: Study, out_dir: str | Path) -> dict[str, Path]:
     complete = table[table.status == "ok"]
     if len(complete):
         ds = to_dataset(study, complete)
-        paths["netcdf"] = atomic_write(out_dir / "results.nc", lambda p: ds.to_netcdf(p))
+        paths["netcdf"] = atomic_write(out_dir / "results.nc", lambda p: write_netcdf(ds, p))
     from .report import write_report
 
     paths.update(write_report(study, table, out_dir))

@@ -472,8 +472,8 @@ def write_validation(validation: Validation, out_dir) -> dict:  # noqa: ANN001
 
     import pandas as pd
 
+    from .outputs import atomic_write
     from .plotting import plot_validation
-    from .results import atomic_write
 
     out_dir = Path(out_dir)
     frame = pd.DataFrame(validation.table)
