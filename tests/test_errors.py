@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 import slabtrack
 from slabtrack.checks import PhysicsWarning, physics_warnings
-from slabtrack.config import ConfigError
+from slabtrack.config import ConfigDeprecationWarning, ConfigError
 
 from .conftest import run_cli, small_config
 
@@ -246,10 +246,15 @@ def test_property_load_then_run_is_finite_or_a_documented_error(updates):
     ConfigError; never another exception, never NaN in a complete result."""
     base = {"track.length": 20.0, "vehicle.start_position": 0.5, "solver.duration": 0.002}
     try:
-        cfg = slabtrack.load_config(preset="paper", overrides={**base, **updates})
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", ConfigDeprecationWarning)
+            cfg = slabtrack.load_config(preset="paper", overrides={**base, **updates})
     except ConfigError as exc:
         assert exc.problems and all(isinstance(p[0], str) for p in exc.problems)
         return
+    for w in caught:  # an old spelling (0 for "auto") names the key it was given for
+        assert issubclass(w.category, ConfigDeprecationWarning), w
+        assert str(w.message).split(" = ")[0] in updates, w.message
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", PhysicsWarning)
         res = slabtrack.simulate(cfg)

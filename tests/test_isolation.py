@@ -23,7 +23,7 @@ from slabtrack.frequency import slab_frequency
 from slabtrack.isolation import IsolationWarning, isolation, reference_config
 from slabtrack.validation import double_beam
 
-from .conftest import run_cli, small_config
+from .conftest import expect_physics_warnings, run_cli, small_config
 
 
 def _quiet_isolation(cfg, **kwargs):
@@ -49,7 +49,8 @@ def test_wheelset_vehicle_presses_with_its_axle_load():
     """vehicle.model = wheelset: one mass Mw under the constant force axle_load * g; at
     the static start the contact force equals that force to 1e-9 (Newton converged)."""
     cfg = small_config(**{"vehicle.model": "wheelset", "vehicle.axle_load": "12 t"})
-    ds = slabtrack.simulate(cfg).dataset
+    with expect_physics_warnings("no axle passes the sensor at x = 20 m"):  # a 0.05 s run
+        ds = slabtrack.simulate(cfg).dataset
     assert ds.contact_force.shape[1] == 1
     assert list(ds.vehicle_dof.values) == ["wheelset_bounce"]
     assert ds.contact_force.values[0, 0] == pytest.approx(12000 * G, rel=1e-9)

@@ -11,7 +11,7 @@ from slabtrack.track import assemble_track
 from slabtrack.track.model import _scatter
 from slabtrack.track.recovery import element_matrices, recover, recovery_operators
 
-from .conftest import small_config
+from .conftest import expect_physics_warnings, small_config
 
 TRACKS = {
     "continuous": {},
@@ -140,7 +140,8 @@ def test_curvature_rule_is_kept_as_an_option():
     of the two elements at the node (the rule of slabtrack 0.1.0), and it is lower
     than the equilibrium moment under a wheel."""
     cfg = small_config(**{"output.moment_recovery": "curvature", "solver.duration": 0.01})
-    ds = slabtrack.simulate(cfg).dataset
+    with expect_physics_warnings(r"error about 4\.9 % .* with the curvature rule"):
+        ds = slabtrack.simulate(cfg).dataset
     sim = Simulation(cfg)
     assert sim.advance(sim.n_steps)
     n = sim.track.n_dofs
@@ -159,7 +160,10 @@ def test_base_case_moments_match_superposed_axle_loads(kmh):
     measured rail +0.19, -0.27, +0.00 %, slab +0.36, +0.22, +0.24 % at 40, 80,
     120 km/h; the curvature rule gave rail -4.7 to -5.1 %)."""
     cfg = slabtrack.load_config(preset="paper").with_updates({"vehicle.speed": kmh / 3.6})
-    check = validation.superposition_check(cfg)
+    # at 40 km/h the wheels pass the nodes at 22 Hz, near the 19 Hz track bounce
+    with expect_physics_warnings(*(["pass the element nodes at v/l = 22.2 Hz"] if kmh < 50
+                                   else [])):  # fmt: skip
+        check = validation.superposition_check(cfg)
     for name in ("rail_moment", "slab_moment", "rail_deflection", "slab_deflection"):
         assert abs(check[name]["error_percent"]) < 0.5, (name, check[name])
 

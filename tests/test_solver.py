@@ -19,7 +19,7 @@ from slabtrack.solver.driver import Simulation, newmark_constants
 from slabtrack.solver.kernel import back_substitution_update
 from slabtrack.track import assemble_track
 
-from .conftest import small_config
+from .conftest import COARSE_ROUGH, expect_physics_warnings, small_config
 
 
 def moving_load_config(**updates):
@@ -197,8 +197,9 @@ def test_one_rail_model_gives_the_same_deflections():
         for key in keys:
             half[f"{section}.{key}"] = getattr(getattr(cfg, section), key) / 2
     half["contact.wheels_per_axle"] = 1
-    whole = slabtrack.simulate(cfg).dataset
-    one = slabtrack.simulate(cfg.with_updates(half)).dataset
+    with expect_physics_warnings(COARSE_ROUGH):
+        whole = slabtrack.simulate(cfg).dataset
+        one = slabtrack.simulate(cfg.with_updates(half)).dataset
     for name, factor in (
         ("rail_deflection", 1),
         ("slab_deflection", 1),
@@ -261,7 +262,8 @@ def _mid_history(dt, duration=0.03, **updates):
             **updates,
         }
     )
-    return slabtrack.simulate(cfg).dataset.rail_deflection.values[:, 0]
+    with expect_physics_warnings(COARSE_ROUGH):
+        return slabtrack.simulate(cfg).dataset.rail_deflection.values[:, 0]
 
 
 def _observed_rate(history, dts, dt_ref):
@@ -325,8 +327,9 @@ def test_compiled_loop_matches_its_python_twin():
             "irregularity.wavelength": 1.3,
         }
     )
-    fast = slabtrack.simulate(cfg).dataset
-    slow = slabtrack.simulate(cfg.with_updates({"solver.backend": "python"})).dataset
+    with expect_physics_warnings(COARSE_ROUGH):
+        fast = slabtrack.simulate(cfg).dataset
+        slow = slabtrack.simulate(cfg.with_updates({"solver.backend": "python"})).dataset
     for name, rel in (
         ("rail_deflection", 1e-12),
         ("slab_moment", 1e-12),
@@ -373,8 +376,9 @@ def test_same_configuration_gives_identical_results():
     cfg = small_config(
         **{"irregularity.type": "fra", "irregularity.n_waves": 200, "irregularity.seed": 7}
     )
-    a = slabtrack.simulate(cfg).dataset
-    b = slabtrack.simulate(cfg).dataset
+    with expect_physics_warnings(COARSE_ROUGH):
+        a = slabtrack.simulate(cfg).dataset
+        b = slabtrack.simulate(cfg).dataset
     for name in ("rail_deflection", "contact_force", "rail_moment_max"):
         np.testing.assert_array_equal(a[name].values, b[name].values)
 
@@ -408,7 +412,8 @@ def test_every_irregularity_type_runs_and_excites_the_contact(updates):
     """Each irregularity kind reaches the wheels: the contact force departs from the
     smooth-track history by more than 0.1 % of the axle load somewhere."""
     smooth = slabtrack.simulate(small_config(**{"solver.duration": 0.08})).dataset
-    rough = slabtrack.simulate(small_config(**{"solver.duration": 0.08, **updates})).dataset
+    with expect_physics_warnings(COARSE_ROUGH):
+        rough = slabtrack.simulate(small_config(**{"solver.duration": 0.08, **updates})).dataset
     diff = np.abs(rough.contact_force.values - smooth.contact_force.values).max()
     assert diff > 1e-3 * 11000 * 9.81, diff
     assert np.all(np.isfinite(rough.rail_deflection.values))
@@ -425,7 +430,8 @@ def test_csv_profile_is_read_relative_to_the_config_file(tmp_path):
         "[track]\nlength = 40.0\n[vehicle]\nstart_position = 2.0\n[solver]\nduration = 0.08\n"
         '[irregularity]\ntype = "csv"\nfile = "profile.csv"\n'
     )
-    res = slabtrack.simulate(slabtrack.load_config(tmp_path / "run.toml"))
+    with expect_physics_warnings(COARSE_ROUGH):
+        res = slabtrack.simulate(slabtrack.load_config(tmp_path / "run.toml"))
     force = res.dataset.contact_force.values
     assert res.success and force.max() - force.min() > 1e3
 

@@ -11,6 +11,8 @@ import pytest
 import slabtrack
 from slabtrack import analytic, validation
 
+from .conftest import expect_physics_warnings
+
 
 @pytest.mark.parametrize("speed", [0.0, 150.0, 385.0])
 def test_fe_matches_the_infinite_double_beam_within_the_bars(speed):
@@ -73,7 +75,12 @@ def test_force_crossing_a_simply_supported_beam_matches_fryba(speed_ratio):
         "vehicle.end_position": span, "solver.start": "static",
         "solver.time_step": span / speed / 4000, "output.sensors": [span / 2],
     })  # fmt: skip
-    ds = slabtrack.simulate(cfg).dataset
+    # the infinite double beam on these negligible bearings has a critical speed of 1 m/s,
+    # and the stiff pads a decay length of 0.04 m: both warnings are right, and beside
+    # the point of a finite simply supported beam's deflection
+    with expect_physics_warnings("above the track's lowest critical speed",
+                          r"element_length = 0\.25 m is long"):  # fmt: skip
+        ds = slabtrack.simulate(cfg).dataset
     t = ds.time.values
     fe = ds.rail_deflection.values[:, 0]
     ref = analytic.simply_supported_moving_force(2 * ei, 2 * m, span, speed, 1e5, span / 2, t)
