@@ -156,3 +156,23 @@ def test_level_db():
         bd.level_db([-1.0])
     with pytest.raises(ValueError, match="reference"):
         bd.level_db(1.0, reference=0.0)
+
+
+def test_summed_level_difference_sums_the_powers_of_the_bands_in_range():
+    """10 log10(sum P_ref / sum P) over the bands centred in [low, high] (definition):
+    a factor 10 in every band is 10 dB, bands outside the range play no part, and a
+    range with no band or a non-finite power in it gives NaN. Tolerance: 1e-12 dB."""
+    diff = bd.summed_level_difference
+    bands = bd.third_octave_bands(10.0, 200.0)
+    ref = np.linspace(1.0, 2.0, bands.nominal.size)
+    inside = (bands.nominal >= 20.0) & (bands.nominal <= 100.0)
+    assert diff(bands, ref, ref / 10, 20.0, 100.0) == pytest.approx(10.0, abs=1e-12)
+    other = np.where(inside, ref, 1e9)  # bands outside the range play no part
+    assert diff(bands, ref, other, 20.0, 100.0) == pytest.approx(0.0, abs=1e-12)
+    one = ref.copy()
+    one[np.flatnonzero(inside)[0]] *= 4  # the sum, not the mean of the band levels
+    expected = 10 * np.log10(ref[inside].sum() / one[inside].sum())
+    assert diff(bands, ref, one, 20.0, 100.0) == pytest.approx(expected, abs=1e-12)
+    assert np.isnan(diff(bands, ref, ref, 300.0, 400.0))
+    bad = np.where(inside, np.nan, ref)
+    assert np.isnan(diff(bands, ref, bad, 20.0, 100.0))

@@ -317,3 +317,34 @@ def _positive_reference(reference: Any) -> float:
     if not (math.isfinite(ref) and ref > 0.0):
         raise ValueError(f"reference must be finite and > 0; got {reference!r}")
     return ref
+
+
+def summed_level_difference(
+    bands: Bands, reference: ArrayLike, other: ArrayLike, low: float, high: float
+) -> float:
+    """Level difference of two band spectra summed over a range of bands [dB].
+
+    ``10 log10(sum P_ref / sum P_other)`` over the bands whose nominal centre lies in
+    ``[low, high]``: the insertion loss of a frequency range (e.g. 20 - 100 Hz) from
+    the band powers of the reference and the isolated track.
+
+    Parameters
+    ----------
+    bands : Bands
+        The bands of both spectra.
+    reference, other : array_like
+        Band powers, one per band.
+    low, high : float
+        Nominal centre frequencies of the first and the last band summed [Hz].
+
+    Returns
+    -------
+    float
+        The difference [dB]; NaN when no band lies in the range or a band power in it
+        is not finite.
+    """
+    ref, oth = np.asarray(reference, dtype=float), np.asarray(other, dtype=float)
+    sel = (bands.nominal >= low - 1e-9) & (bands.nominal <= high + 1e-9)
+    if not np.any(sel) or not (np.all(np.isfinite(ref[sel])) and np.all(np.isfinite(oth[sel]))):
+        return math.nan
+    return float(10 * np.log10(np.sum(ref[sel]) / np.sum(oth[sel])))

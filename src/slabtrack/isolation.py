@@ -453,14 +453,6 @@ def position_spread(cfg, ref_cfg, freq, s_r, bands, power) -> np.ndarray:  # noq
 # --------------------------------------------------------------------------------------
 # the analysis
 # --------------------------------------------------------------------------------------
-def _energy_sum_il(bands: Bands, ref: np.ndarray, slab: np.ndarray, lo: float, hi: float):  # noqa: ANN202
-    """IL of the band powers summed over the bands with nominal labels in [lo, hi] [dB]."""
-    sel = (bands.nominal >= lo - 1e-9) & (bands.nominal <= hi + 1e-9)
-    if not np.any(sel) or np.any(~np.isfinite(ref[sel])) or np.any(~np.isfinite(slab[sel])):
-        return math.nan
-    return float(10 * np.log10(np.sum(ref[sel]) / np.sum(slab[sel])))
-
-
 def isolation_problems(cfg: SimulationConfig) -> list[tuple[str, Any, str]]:
     """Settings the isolation analysis cannot use (key, value, what is allowed)."""
     iso = cfg.isolation

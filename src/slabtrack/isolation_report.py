@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 
-from .bands import Bands, level_db
+from .bands import Bands, level_db, summed_level_difference
 
 _ISO_14837_RANGES = ((1.0, 80.0, "ground-borne vibration (ISO 14837-1: 1-80 Hz)"),
                      (16.0, 250.0, "ground-borne noise (ISO 14837-1: 16-250 Hz)"))  # fmt: skip
@@ -26,7 +26,6 @@ def build_dataset(cfg, ref_cfg, roughness, s_r, bands: Bands, freq, preds, power
     """``isolation.nc``: coordinates frequency, band, track; both models; units everywhere."""
     from ._version import __version__
     from .frequency import natural_frequencies, slab_frequency
-    from .isolation import _energy_sum_il
 
     tracks = ("slab", "reference")
     stack = lambda name: np.stack([getattr(preds[t], name) for t in tracks])  # noqa: E731
@@ -77,7 +76,7 @@ def build_dataset(cfg, ref_cfg, roughness, s_r, bands: Bands, freq, preds, power
                                           "1/3-octave invert force level, time-domain pass-by")
         data["insertion_loss_passby"] = _var(("band",), il_p, "dB",
                                              "insertion loss per band, time-domain pass-by")
-        attrs["insertion_loss_20_100_passby"] = _energy_sum_il(
+        attrs["insertion_loss_20_100_passby"] = summed_level_difference(
             bands, runs["reference"].power, runs["slab"].power, 20, 100)
         for t in tracks:
             attrs[f"passby_{t}_element_length"] = runs[t].element_length
@@ -92,7 +91,7 @@ def build_dataset(cfg, ref_cfg, roughness, s_r, bands: Bands, freq, preds, power
             data["insertion_loss_realised"] = _var(
                 ("band",), np.where(np.isfinite(il_p), lr[1] - lr[0], np.nan), "dB",
                 "frequency-domain IL driven by the roughness the pass-by met (its Welch PSD)")
-        attrs["insertion_loss_20_100_realised"] = _energy_sum_il(
+        attrs["insertion_loss_20_100_realised"] = summed_level_difference(
             bands, realised["reference"], realised["slab"], 20, 100)
         data["force_level_realised"] = _var(
             ("track", "band"), lr, "dB re 1 N",
@@ -117,7 +116,7 @@ def build_dataset(cfg, ref_cfg, roughness, s_r, bands: Bands, freq, preds, power
         "slab_frequency_units": "Hz",
         "isolation_onset": math.sqrt(2) * f0,
         "isolation_onset_units": "Hz",
-        "insertion_loss_20_100": _energy_sum_il(bands, power["reference"], power["slab"],
+        "insertion_loss_20_100": summed_level_difference(bands, power["reference"], power["slab"],
                                                 20, 100),
         "insertion_loss_20_100_units": "dB",
         "insertion_loss_20_100_definition": "10 log10 of the ratio of the reference to the "
