@@ -508,14 +508,16 @@ def test_make_profile_random_matches_synthesize():
 
 
 def test_every_configured_type_is_a_profile_kind_with_its_keys():
-    """irregularity.type values are kinds of the one list, PROFILE_KINDS, and each
-    required parameter is an [irregularity] key (of the same name or in CONFIG_KEYS)."""
+    """irregularity.type values are CONFIG_KINDS, kinds of the one list PROFILE_KINDS,
+    and each required parameter is an [irregularity] key (of the same name or in
+    CONFIG_KEYS)."""
     from typing import get_args
 
     from slabtrack.config import IrregularityConfig, IrregularityType
     from slabtrack.profiles import CONFIG_KEYS, GEOMETRY_TYPES
 
     types = get_args(IrregularityType)
+    assert types == ir.CONFIG_KINDS
     assert set(types) <= set(ir.PROFILE_KINDS)
     assert set(GEOMETRY_TYPES) <= set(types)
     fields = IrregularityConfig.model_fields

@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 
 from .config import SimulationConfig
+from .irregularity import DEFECT_KINDS, GEOMETRY_KINDS
 
 STEPS_PER_ELEMENT = 10
 """The load should move at most 1/10 of an element per step."""
@@ -88,9 +89,9 @@ def shortest_wavelength(cfg: SimulationConfig) -> float:
     irr = cfg.irregularity
     if irr.type == "harmonic":
         return irr.wavelength
-    if irr.type in ("fra", "german"):
+    if irr.type in GEOMETRY_KINDS:
         return irr.wavelength_min
-    if irr.type in ("cosine_dip", "cosine_bump", "dipped_joint"):
+    if irr.type in DEFECT_KINDS:
         return irr.length
     return math.inf
 

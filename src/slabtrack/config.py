@@ -36,6 +36,7 @@ from pydantic import (
     model_validator,
 )
 
+from .irregularity import CONFIG_KINDS
 from .units import to_si
 
 G = 9.81
@@ -422,9 +423,7 @@ class ContactConfig(_Section):
     )
 
 
-IrregularityType = Literal[
-    "smooth", "harmonic", "cosine_dip", "cosine_bump", "dipped_joint", "fra", "german", "csv"
-]
+IrregularityType = Literal[CONFIG_KINDS]  # the kind names have one home: irregularity.py
 
 
 ROUGHNESS_NAMES = ("iso3095", "cnossos_average")

@@ -1228,13 +1228,21 @@ _RANDOM_PARAMS = ("wavelength_min", "wavelength_max", "n_waves", "seed")
 GEOMETRY_KINDS = ("fra", "german")
 """The kinds that are a track-geometry spectrum (random, seeded)."""
 
+DEFECT_KINDS = ("cosine_dip", "cosine_bump", "dipped_joint")
+"""The kinds that are one local defect of a given length."""
+
+CONFIG_KINDS = ("smooth", "harmonic", *DEFECT_KINDS, *GEOMETRY_KINDS, "csv")
+"""The kinds the configuration's ``irregularity.type`` names (the Literal of
+`slabtrack.config.IrregularityConfig` is built from it); the roughness kinds are
+chosen by ``irregularity.roughness`` instead."""
+
 PROFILE_KINDS: Mapping[str, tuple[tuple[str, ...], tuple[str, ...]]] = MappingProxyType(
     {
         "smooth": ((), ()),
         "harmonic": (("amplitude", "wavelength"), ("phase",)),
-        "cosine_dip": (("depth", "length", "position"), ()),
-        "cosine_bump": (("depth", "length", "position"), ()),
-        "dipped_joint": (("position", "angle_total", "length"), ()),
+        DEFECT_KINDS[0]: (("depth", "length", "position"), ()),
+        DEFECT_KINDS[1]: (("depth", "length", "position"), ()),
+        DEFECT_KINDS[2]: (("position", "angle_total", "length"), ()),
         GEOMETRY_KINDS[0]: (("track_class", *_RANDOM_PARAMS), ()),
         GEOMETRY_KINDS[1]: (("level", *_RANDOM_PARAMS), ()),
         "csv": (("path",), ()),
@@ -1244,10 +1252,12 @@ PROFILE_KINDS: Mapping[str, tuple[tuple[str, ...], tuple[str, ...]]] = MappingPr
 )
 """Profile kinds accepted by `make_profile`: kind -> (required, optional) parameters.
 
-The one list: the configuration's ``irregularity.type`` values are the first eight
-(`slabtrack.profiles.irregularity_profile` takes each kind's parameters from the
-``[irregularity]`` keys of the same names); the roughness kinds come from the
-``irregularity.roughness`` keys."""
+The one list: the configuration's ``irregularity.type`` values, `CONFIG_KINDS`, are
+the first eight (`slabtrack.profiles.irregularity_profile` takes each kind's
+parameters from the ``[irregularity]`` keys of the same names); the roughness kinds
+come from the ``irregularity.roughness`` keys."""
+
+assert set(CONFIG_KINDS) <= set(PROFILE_KINDS)
 
 
 def make_profile(kind: str, **params: Any) -> Profile:
