@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+import slabtrack
 from slabtrack.config import G
 from slabtrack.vehicle import build_vehicle
 
@@ -56,3 +57,16 @@ def test_wheel_offsets_and_train():
     np.testing.assert_allclose(veh.wheel_offsets[4:], veh.wheel_offsets[:4] - 25.0)
     assert veh.n_dofs == 20
     np.testing.assert_array_equal(veh.wheel_dofs, [6, 7, 8, 9, 16, 17, 18, 19])
+
+
+def test_vehicle_dofs_carry_their_units():
+    """Issue 13: a pitch is in rad, a bounce in m; the dataset names the unit of each DOF
+    (coordinate vehicle_dof_units) and every every-step extreme has its own long name."""
+    ds = slabtrack.simulate(small_config(**{"solver.duration": 0.002})).dataset
+    units = dict(zip(ds.vehicle_dof.values, ds.vehicle_dof_units.values, strict=True))
+    assert units["car_pitch"] == units["bogie2_pitch"] == "rad"
+    assert units["car_bounce"] == units["wheelset4_bounce"] == "m"
+    assert "vehicle_dof_units" in ds.vehicle_displacement.attrs["units"]
+    names = [ds[v].attrs["long_name"] for v in ds.data_vars if v.endswith("_range")]
+    assert len(names) == len(set(names)) >= 8
+    assert ds.contact_force_range.attrs["long_name"].startswith("contact force")

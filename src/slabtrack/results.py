@@ -22,6 +22,10 @@ def _var(dims: tuple[str, ...], data: Any, units: str, name: str) -> xr.Variable
                        fastpath=True)  # fmt: skip
 
 
+def _range_name(what: str) -> str:
+    return f"{what}: maximum and minimum over every time step (not only the samples)"
+
+
 def _coord(dim: str, values: Any) -> xr.Variable:
     """An index coordinate without units (labels, counts)."""
     return xr.Variable((dim,), np.asarray(values), fastpath=True)
@@ -48,7 +52,7 @@ def _moment_histories(raw: RawRun) -> dict[str, xr.Variable]:
             values, bounds = -ei * raw.probes[:, 0, rows], -ei * raw.probe_extremes[::-1, rows]
         method = "Hermite curvature" if rule == "curvature" and q < 2 else "element equilibrium"
         out[name] = _var(("time", "sensor"), values, units, f"{what}, from {method}")
-        out[f"{name}_range"] = _var(("bound", "sensor"), bounds, units, "every-step extremes")
+        out[f"{name}_range"] = _var(("bound", "sensor"), bounds, units, _range_name(what))
     return out
 
 
@@ -74,14 +78,16 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
     )
     ext = raw.probe_extremes
     data["rail_deflection_range"] = _var(
-        ("bound", "sensor"), ext[:, :ns], "m", "every-step extremes"
+        ("bound", "sensor"), ext[:, :ns], "m", _range_name("rail deflection (positive down)")
     )
     data["slab_deflection_range"] = _var(
-        ("bound", "sensor"), ext[:, ns : 2 * ns], "m", "every-step extremes"
-    )
+        ("bound", "sensor"), ext[:, ns : 2 * ns], "m",
+        _range_name("slab deflection (positive down)"),
+    )  # fmt: skip
     data["foundation_force_range"] = _var(
-        ("bound",), raw.foundation_extremes, "N", "every-step extremes"
-    )
+        ("bound",), raw.foundation_extremes, "N",
+        _range_name("total force of the bearings on the foundation"),
+    )  # fmt: skip
     env, menv = raw.envelope, raw.moment_envelope
     if cfg.output.moment_recovery == "curvature":
         menv = np.stack([-ei1 * env[5], -ei1 * env[4], -ei2 * env[7], -ei2 * env[6]])
@@ -106,11 +112,16 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
         coords["wheel"] = _coord("wheel", np.arange(1, nw + 1))
         coords["vehicle"] = _coord("vehicle", np.arange(1, raw.vehicle.count + 1))
         coords["vehicle_dof"] = _coord("vehicle_dof", list(raw.vehicle.dof_names))
+        coords["vehicle_dof_units"] = xr.Variable(
+            ("vehicle_dof",), np.asarray(raw.vehicle.dof_units),
+            attrs={"long_name": "SI unit of each vehicle DOF's displacement (m or rad)"},
+            fastpath=True,
+        )  # fmt: skip
         data["contact_force"] = _var(
             ("time", "wheel"), raw.contact_force, "N", "wheel-rail contact force per wheelset"
         )
         data["contact_force_range"] = _var(
-            ("bound", "wheel"), raw.force_extremes, "N", "every-step extremes"
+            ("bound", "wheel"), raw.force_extremes, "N", _range_name("contact force per wheelset")
         )
         data["wheel_position"] = _var(
             ("time", "wheel"),
@@ -119,14 +130,15 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
             "wheelset position along the track",
         )
         shape = (len(raw.time), raw.vehicle.count, raw.vehicle.dofs_per_vehicle)
-        units = "m or rad (pitch)"
         data["vehicle_displacement"] = _var(
-            ("time", "vehicle", "vehicle_dof"), raw.vehicle_state.reshape(shape), units,
+            ("time", "vehicle", "vehicle_dof"), raw.vehicle_state.reshape(shape),
+            "m (bounce), rad (pitch): per DOF in vehicle_dof_units",
             "vehicle DOFs (positive down, pitch positive front down)",
         )  # fmt: skip
         data["vehicle_acceleration"] = _var(
             ("time", "vehicle", "vehicle_dof"), raw.vehicle_acceleration.reshape(shape),
-            "m/s^2 or rad/s^2", "vehicle DOF accelerations",
+            "m/s^2 (bounce), rad/s^2 (pitch): vehicle_dof_units per s^2",
+            "vehicle DOF accelerations",
         )  # fmt: skip
     elif len(raw.load_x0):
         coords["load"] = _coord("load", np.arange(1, len(raw.load_x0) + 1))
@@ -140,6 +152,9 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
         data = {k: v for k, v in data.items() if not k.startswith("slab_")}
         data["foundation_force"].attrs["long_name"] = (
             "total force of the rail pads on the rigid invert (down +)"
+        )
+        data["foundation_force_range"].attrs["long_name"] = _range_name(
+            "total force of the rail pads on the rigid invert"
         )
     attrs = {
         "title": "slabtrack coupled vehicle - floating slab track simulation",

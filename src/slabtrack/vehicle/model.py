@@ -60,6 +60,11 @@ class VehicleModel:
     dof_names: tuple[str, ...] = VEHICLE_DOFS
 
     @property
+    def dof_units(self) -> tuple[str, ...]:
+        """SI unit of each DOF of one vehicle: ``rad`` for a pitch, ``m`` for a bounce."""
+        return tuple("rad" if name.endswith("_pitch") else "m" for name in self.dof_names)
+
+    @property
     def dofs_per_vehicle(self) -> int:
         """Degrees of freedom of one vehicle of the train."""
         return len(self.dof_names)
