@@ -351,7 +351,7 @@ def test_scheduler_down_or_empty_fails_in_bounded_time(tmp_path, capsys, monkeyp
     assert time.perf_counter() - started < 20
     from dask.distributed import LocalCluster
 
-    with LocalCluster(n_workers=0, processes=True, dashboard_address=None) as empty:
+    with LocalCluster(n_workers=0, processes=True, dashboard_address=":0") as empty:
         code, _, err = run_cli(["sweep", str(study_file), "--out", str(out), "-q",
                                 "--scheduler", empty.scheduler_address,
                                 "--worker-timeout", "1"], capsys, monkeypatch)  # fmt: skip

@@ -173,3 +173,27 @@ def test_completed_records_survive(tmp_path):
     assert not stale.exists()
     for case in study.cases:
         assert studies.read_record(out, case)["status"] == "ok"  # complete, verified
+
+
+def test_a_second_cluster_on_the_machine_starts_quietly():
+    """Two studies at once (two terminals): the LocalCluster's HTTP server takes a free
+    port, so a busy 8787 (the Dask default) neither warns nor stops the study."""
+    import socket
+    import warnings
+
+    from slabtrack.cluster import dask_client
+
+    busy = socket.socket()
+    try:
+        try:
+            busy.bind(("0.0.0.0", 8787))
+            busy.listen()
+        except OSError:
+            pass  # 8787 is taken already: the case under test
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            with dask_client(None, 1) as client:
+                assert client.submit(sum, [1, 2]).result() == 3
+        assert not [w for w in caught if "8787" in str(w.message)], caught
+    finally:
+        busy.close()

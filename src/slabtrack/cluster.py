@@ -103,8 +103,10 @@ def dask_client(
     cluster = client = None
     try:
         if scheduler is None:
+            # ":0": the scheduler's HTTP server takes a free port; with None it still takes
+            # 8787 and warns when another study (or any cluster) holds it
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None,
+                                   dashboard_address=":0",
                                    silence_logs=logging.ERROR)  # no warnings at Ctrl-C # fmt: skip
             client = Client(cluster)
         else:
