@@ -147,9 +147,8 @@ def moving_load_run(
         res = slabtrack.simulate(cfg)
     if not res.success:
         raise RuntimeError(f"convergence run failed: {res.message}")
-    metrics = res.metrics()  # every-step maxima, as validation.fe_maxima (the load is 1 kN)
     out = {
-        "fe": {q: metrics[f"max_{q}"] for q in QUANTITIES},
+        "fe": validation.maxima_per_kn(res),  # every-step maxima, as validation.fe_maxima
         "steps": int(res.dataset.attrs["steps_done"]),
         "track_length": setup.track_length,
     }

@@ -123,3 +123,29 @@ def test_beam_on_winkler_foundation_steady_state_below_critical_speed():
         cfg.rail.bending_stiffness, cfg.rail.mass, cfg.pads.stiffness, 6.3e3, speed, 1e5, s
     )
     assert m["max_rail_deflection"] == pytest.approx(w.max(), rel=1e-3)
+
+
+def _docs_generator():
+    """docs/make_validation.py, the generator of docs/validation.md, as a module."""
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parent.parent / "docs" / "make_validation.py"
+    spec = importlib.util.spec_from_file_location("make_validation", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_validation_page_measures_what_validate_measures():
+    """docs/make_validation.py's FE runs are validate's: at the setup validate chooses
+    (v = 0, 0.5 m elements) its maxima equal validation.validate_speed's to the bit, and
+    its observed rate is the least-squares slope (exact on a power law)."""
+    gen = _docs_generator()
+    base = slabtrack.load_config(preset="hussein-hunt-2006")
+    setup = validation.choose_setup(validation.double_beam(base), 0.0, 0.5)
+    run = gen.moving_load_run(0.0, 0.5, setup.time_step, decay=1e-3)  # choose_setup default
+    row = validation.validate_speed(0.0, base=base, element_length=0.5)
+    assert run["fe"] == row.fe
+    steps = np.array([1.0, 0.5, 0.25, 0.125])
+    assert gen.observed_rate(steps, -3e-3 * steps**4) == pytest.approx(4.0, abs=1e-12)

@@ -12,6 +12,7 @@ import math
 import time
 import warnings
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,6 +20,9 @@ from . import analytic
 from .checks import PhysicsWarning
 from .config import SimulationConfig, load_config
 from .track.model import double_beam
+
+if TYPE_CHECKING:
+    from .results import Result
 
 TABLE1_SPEEDS = (0.0, 50.0, 100.0, 150.0, 200.0, 250.0, 300.0, 350.0, 385.0, 400.0, 450.0)
 """Speeds of the paper's Table 1 [m/s]."""
@@ -144,15 +148,26 @@ def fe_maxima(cfg: SimulationConfig) -> tuple[dict, int, float]:
         res = simulate(cfg)
     if not res.success:
         raise RuntimeError(f"validation run failed: {res.message}")
-    m = res.metrics()
-    scale = 1000.0 / cfg.vehicle.loads[0]
-    fe = {
-        "rail_deflection": m["max_rail_deflection"] * scale,
-        "slab_deflection": m["max_slab_deflection"] * scale,
-        "rail_moment": m["max_rail_moment"] * scale,
-        "slab_moment": m["max_slab_moment"] * scale,
-    }
-    return fe, int(res.dataset.attrs["steps_done"]), time.perf_counter() - started
+    return maxima_per_kn(res), int(res.dataset.attrs["steps_done"]), time.perf_counter() - started
+
+
+def maxima_per_kn(result: Result) -> dict[str, float]:
+    """Every-step maxima at the first sensor of a moving-load run, per kN of its load.
+
+    Parameters
+    ----------
+    result : Result
+        A run of one constant moving load (``vehicle.loads``).
+
+    Returns
+    -------
+    dict[str, float]
+        ``rail_deflection``, ``slab_deflection`` [m per kN], ``rail_moment``,
+        ``slab_moment`` [N m per kN] (the quantities of :data:`analytic.QUANTITIES`).
+    """
+    m = result.metrics()
+    scale = 1000.0 / result.config.vehicle.loads[0]
+    return {q: m[f"max_{q}"] * scale for q in analytic.QUANTITIES}
 
 
 def validate_speed(
