@@ -236,11 +236,29 @@ def test_sweep_says_what_its_wall_time_includes(options, said, tmp_path, capsys,
     from slabtrack import studies
 
     monkeypatch.setattr(studies, "load_study", lambda path: SimpleNamespace(cases=[1, 2]))
-    monkeypatch.setattr(studies, "run_study", lambda *a, **k: {"computed": 2, "skipped": 0,
-                                                               "failed": 0})  # fmt: skip
+    summary = {"computed": 2, "skipped": 0, "failed": 0, "warnings": {}}
+    monkeypatch.setattr(studies, "run_study", lambda *a, **k: summary)
     monkeypatch.setattr(studies, "write_outputs", lambda study, out: {"csv": out / "x.csv"})
     code, out, err = run_cli(["sweep", "-q", "--out", str(tmp_path), *options], capsys,
                              monkeypatch)  # fmt: skip
     assert code == 0, err
     assert said in out
     assert ("cluster start" in out) == (not options)
+
+
+def test_sweep_prints_each_distinct_warning_of_its_cases_once(tmp_path, capsys, monkeypatch):
+    from types import SimpleNamespace
+
+    from slabtrack import studies
+
+    said = {"no axle passes the sensor at x = 20 m": 3, "solver.time_step = 0.001 s": 1}
+    monkeypatch.setattr(studies, "load_study", lambda path: SimpleNamespace(cases=[1] * 4))
+    summary = {"computed": 4, "skipped": 0, "failed": 0, "warnings": said}
+    monkeypatch.setattr(studies, "run_study", lambda *a, **k: summary)
+    monkeypatch.setattr(studies, "write_outputs", lambda study, out: {"csv": out / "x.csv"})
+    code, _, err = run_cli(["sweep", "-q", "--out", str(tmp_path)], capsys, monkeypatch)
+    assert code == 0, err
+    lines = err.splitlines()
+    assert "warning (3 of 4 cases): no axle passes the sensor at x = 20 m" in lines
+    assert "warning (1 of 4 cases): solver.time_step = 0.001 s" in lines
+    assert len(lines) == 2 and "PhysicsWarning" not in err

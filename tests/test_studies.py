@@ -65,6 +65,16 @@ def test_sweep_on_localcluster_writes_table_dataset_figures_and_report(tmp_path)
     out = tmp_path / "out"
     summary = studies.run_study(study, out, workers=2)
     assert summary["computed"] == 8 and summary["failed"] == 0
+    # the workers' warnings come back counted, once per message, and stay in each case's
+    # record: on the stiff bearings (110 MN/m^2) the wheels pass the nodes at v/l = 44 Hz,
+    # below 2 x the track bounce frequency, one message per slab thickness (its own
+    # bounce frequency), each for both axle loads
+    assert {m[:40]: n for m, n in summary["warnings"].items()} == {
+        "the wheels pass the element nodes at v/l": 2}  # fmt: skip
+    assert len(summary["warnings"]) == 2
+    stiff = next(c for c in study.cases if c.params["bearings.stiffness"] == 110e6)
+    record = json.loads(studies.case_path(out, stiff).read_text())
+    assert len(record["warnings"]) == 1 and "v/l = 44.4 Hz" in record["warnings"][0]
     paths = studies.write_outputs(study, out)
     table = pd.read_parquet(paths["parquet"])
     assert len(table) == 8 and (table.status == "ok").all()

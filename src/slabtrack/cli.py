@@ -381,13 +381,21 @@ def sweep_command(
         ) from None
     except SchedulerError as exc:
         raise CliError(str(exc), FAILED) from None
+    for message, count in summary["warnings"].items():
+        err.print(f"warning ({count} of {summary['computed']} cases): {message}", markup=False,
+                  highlight=False)  # fmt: skip
     with _Deferred():
         paths = write_outputs(study, out_dir)
-    included = "cluster start" if scheduler is None else "connection to the scheduler"
+    if not summary["computed"]:
+        included = "nothing to compute, so no cluster was started"
+    elif scheduler is None:
+        included = "cluster start included"
+    else:
+        included = "connection to the scheduler included"
     out.print(
         f"{len(study.cases)} cases: {summary['computed']} computed, {summary['skipped']} "
         f"already done, {summary['failed']} failed; {time.perf_counter() - started:.1f} s "
-        f"wall ({included} included)"
+        f"wall ({included})"
     )
     out.print("wrote " + ", ".join(str(p) for p in paths.values()), markup=False)
     if summary["failed"]:

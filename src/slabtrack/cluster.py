@@ -104,10 +104,13 @@ def dask_client(
     try:
         if scheduler is None:
             # ":0": the scheduler's HTTP server takes a free port; with None it still takes
-            # 8787 and warns when another study (or any cluster) holds it
+            # 8787 and warns when another study (or any cluster) holds it.  The workers'
+            # logs are silenced up to CRITICAL: what goes wrong in a case is recorded with
+            # it, and at Ctrl-C or SIGTERM a worker whose scheduler has gone would log a
+            # heartbeat traceback at ERROR
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                    dashboard_address=":0",
-                                   silence_logs=logging.ERROR)  # no warnings at Ctrl-C # fmt: skip
+                                   silence_logs=logging.CRITICAL)  # fmt: skip
             client = Client(cluster)
         else:
             address = scheduler_address(scheduler)

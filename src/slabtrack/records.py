@@ -90,6 +90,9 @@ def _check_schema(record: Any, metrics: tuple[str, ...]) -> None:
         raise RecordError(f"wall_time {record.get('wall_time')!r} is not a time >= 0")
     if not isinstance(record.get("error", ""), str):
         raise RecordError("field 'error' is not a string")
+    said = record.get("warnings", [])  # absent in records written before it was kept
+    if not isinstance(said, list) or not all(isinstance(w, str) for w in said):
+        raise RecordError("field 'warnings' is not a list of strings")
     if record["status"] == "ok":
         values = record.get("metrics")
         if not isinstance(values, dict) or not values:

@@ -25,6 +25,7 @@ import itertools
 import json
 import math
 import time
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -247,21 +248,26 @@ def run_case(config_json: str) -> dict:
     from .simulate import simulate
 
     started = time.perf_counter()
-    try:
-        cfg = validate(json.loads(config_json))
-        res = simulate(cfg)
-        if not res.success:
-            return {"status": "failed", "error": res.message,
-                    "wall_time": time.perf_counter() - started}  # fmt: skip
-        from .isolation import isolation_metrics
+    caught: list[warnings.WarningMessage] = []
 
-        metrics = {**res.metrics(), **isolation_metrics(cfg)}
+    def outcome(**fields: Any) -> dict:
+        said = sorted({str(w.message) for w in caught})  # recorded, printed once by the CLI
+        return {**fields, "warnings": said, "wall_time": time.perf_counter() - started}
+
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            cfg = validate(json.loads(config_json))
+            res = simulate(cfg)
+            if not res.success:
+                return outcome(status="failed", error=res.message)
+            from .isolation import isolation_metrics
+
+            metrics = {**res.metrics(), **isolation_metrics(cfg)}
         metrics = {k: v for k, v in metrics.items() if math.isfinite(v)}
-        return {"status": "ok", "metrics": metrics, "error": "",
-                "wall_time": time.perf_counter() - started}  # fmt: skip
+        return outcome(status="ok", metrics=metrics, error="")
     except Exception as exc:  # noqa: BLE001 - recorded, the study goes on
-        return {"status": "failed", "error": f"{type(exc).__name__}: {exc}",
-                "wall_time": time.perf_counter() - started}  # fmt: skip
+        return outcome(status="failed", error=f"{type(exc).__name__}: {exc}")
 
 
 def case_path(out_dir: Path, case: Case) -> Path:
@@ -380,8 +386,10 @@ def run_study(
     Returns
     -------
     dict
-        ``computed``, ``skipped``, ``failed`` counts, ``seconds`` (cluster included)
-        and ``rejected``: one line per record that failed verification.
+        ``computed``, ``skipped``, ``failed`` counts, ``seconds`` (cluster included),
+        ``rejected``: one line per record that failed verification, and ``warnings``:
+        each distinct warning of the cases computed, with the number of cases that
+        gave it (each case's own are in its record).
 
     Raises
     ------
@@ -411,6 +419,7 @@ def run_study(
     total = len(study.cases)
     done = total - len(todo)
     failed = 0
+    said: dict[str, int] = {}
     if progress is not None:
         progress(done, total)
     if todo:
@@ -430,11 +439,14 @@ def run_study(
                 outcome = future.result()
                 _write_case(out_dir, futures[future], outcome)
                 failed += outcome["status"] != "ok"
+                for message in outcome.get("warnings", []):
+                    said[message] = said.get(message, 0) + 1
                 done += 1
                 if progress is not None:
                     progress(done, total)
     return {"computed": len(todo), "skipped": total - len(todo), "failed": failed,
-            "seconds": time.perf_counter() - started, "rejected": rejected}  # fmt: skip
+            "seconds": time.perf_counter() - started, "rejected": rejected,
+            "warnings": said}  # fmt: skip
 
 
 # ---- collecting ---------------------------------------------------------------------
