@@ -283,6 +283,39 @@ def test_isolation_cli(tmp_path, capsys, monkeypatch):
     assert code == 2 and "--force" in err
 
 
+def test_figures_and_report_say_which_case_they_show(tmp_path, capsys, monkeypatch):
+    """Issue 13: the isolation figures' titles and report.md name the configuration, the
+    train, the slab track, the reference (a file by its name) and the roughness used."""
+    ref = tmp_path / "stiff.toml"
+    ref.write_text('[bearings]\nstiffness = "110 MN/m^2"\n')
+    out = tmp_path / "iso"
+    code, _, err = run_cli(["isolation", "--no-passby", "--reference", str(ref), "--set",
+                            "slab.thickness=0.4", "--out", str(out), "-q"], capsys,
+                           monkeypatch)  # fmt: skip
+    assert code == 0, err
+    with xr.open_dataset(out / "isolation.nc") as ds:
+        case = ds.attrs["case"]
+    source, against, rough = case.splitlines()
+    assert source.startswith("preset paper + 1 --set: Manchester vehicle, axle load 11 t at "
+                             "80 km/h") and "d = 0.4 m, k2 = 50 MN/m²" in source  # fmt: skip
+    # the reference file's track sections replace the slab's: its own (preset) thickness
+    assert against.startswith("against file stiff.toml: floating slab d = 0.3 m, k2 = 110")
+    assert "isolation.roughness = 'literature'" in rough
+    report = (out / "report.md").read_text()
+    assert all(f"- {line}" in report for line in case.splitlines())
+    from slabtrack import isolation_report
+
+    titles = []
+    import matplotlib.figure
+
+    real = matplotlib.figure.Figure.suptitle
+    monkeypatch.setattr(matplotlib.figure.Figure, "suptitle",
+                        lambda self, t, **kw: titles.append(t) or real(self, t, **kw))
+    with xr.open_dataset(out / "isolation.nc") as ds:
+        isolation_report.plot_isolation(ds.load(), tmp_path)
+    assert len([t for t in titles if "against file stiff.toml" in t.replace("\n", " ")]) >= 3
+
+
 @pytest.mark.parametrize(
     ("args", "needle"),
     [

@@ -250,9 +250,7 @@ def run_command(
     for w in caught:
         err.print(f"warning: {w.message}", markup=False, highlight=False)
     _print_summary(result)
-    source = f"file {config.name}" if config is not None else f"preset {preset or 'paper'}"
-    n_set = len(assignments or [])
-    result.dataset.attrs["config_source"] = source + (f" + {n_set} --set" if n_set else "")
+    result.dataset.attrs["config_source"] = _source(config, preset, assignments)
     saved, code = _save_run(result, cfg, out_file, plot, force)
     if not result.success:
         done = result.dataset.attrs["steps_done"]
@@ -270,6 +268,14 @@ def run_command(
                        _signal_code())  # fmt: skip
     if code:
         raise CliError("the run finished but an output could not be written where asked", code)
+
+
+def _source(config: Path | None, preset: str | None, assignments: list[str] | None) -> str:
+    """Where a command's configuration comes from: ``file x.toml`` or ``preset paper``,
+    with the number of ``--set`` overrides."""
+    source = f"file {config.name}" if config is not None else f"preset {preset or 'paper'}"
+    n_set = len(assignments or [])
+    return source + (f" + {n_set} --set" if n_set else "")
 
 
 def _simulate_with_progress(simulate, cfg, quiet: bool):  # noqa: ANN001, ANN202
@@ -515,7 +521,8 @@ def isolation_command(
     started = time.perf_counter()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = _isolation_with_progress(isolation, cfg, reference, passby, quiet)
+        result = _isolation_with_progress(isolation, cfg, reference, passby, quiet,
+                                          _source(config, preset, assignments))  # fmt: skip
     for w in caught:
         err.print(f"warning: {w.message}", markup=False, highlight=False)
     paths = result.write(out_dir, force=force)
@@ -524,9 +531,9 @@ def isolation_command(
     out.print("wrote " + ", ".join(str(p) for p in paths.values()), markup=False)
 
 
-def _isolation_with_progress(isolation, cfg, reference, passby, quiet: bool):  # noqa: ANN001, ANN202
+def _isolation_with_progress(isolation, cfg, reference, passby, quiet: bool, source=None):  # noqa: ANN001, ANN202
     if quiet or not err.is_terminal:
-        return isolation(cfg, reference, passby=passby)
+        return isolation(cfg, reference, passby=passby, source=source)
     from rich.progress import BarColumn, Progress, TimeRemainingColumn
 
     with Progress("[progress.description]{task.description}", BarColumn(),
@@ -538,7 +545,7 @@ def _isolation_with_progress(isolation, cfg, reference, passby, quiet: bool):  #
                 tasks[stage] = bar.add_task(f"pass-by, {stage} track", total=total)
             bar.update(tasks[stage], completed=done, total=total)
 
-        return isolation(cfg, reference, passby=passby, progress=progress)
+        return isolation(cfg, reference, passby=passby, progress=progress, source=source)
 
 
 def _print_isolation(result) -> None:  # noqa: ANN001

@@ -599,6 +599,7 @@ def isolation(
     *,
     passby: bool | None = None,
     progress: Callable[[str, int, int], None] | None = None,
+    source: str | None = None,
 ) -> IsolationResult:
     """Insertion loss of the floating slab of ``config`` against ``reference``.
 
@@ -612,11 +613,16 @@ def isolation(
         Run the time-domain pass-by on both tracks (None: ``config.isolation.passby``).
     progress : callable, optional
         ``progress(stage, done, total)`` during the pass-by runs.
+    source : str, optional
+        Where ``config`` comes from, for the figures and the report (default: the
+        file's name, or the preset it equals or is nearest to).
 
     Returns
     -------
     IsolationResult
     """
+    if source is None and isinstance(config, str | Path):
+        source = f"file {Path(config).name}"
     if not isinstance(config, SimulationConfig):
         config = load_config(config)
     cfg = config
@@ -658,11 +664,29 @@ def isolation(
             f_long, _, rough_long, use_long = run.long
             realised[name] = np.where(use_long, driven(name, f_long, rough_long),
                                       driven(name, run.frequency, run.roughness_psd))  # fmt: skip
-    from .isolation_report import build_dataset, findings
+    from .isolation_report import build_dataset, case_text, findings
+    from .plotting import config_source
 
     ds = build_dataset(cfg, ref_cfg, roughness, s_r, bands, freq, preds, power, runs, spread,
                        realised)  # fmt: skip
+    ds.attrs["config_source"] = source or config_source(cfg)
+    ds.attrs["reference_source"] = reference_source(cfg, reference)
+    ds.attrs["case"] = case_text(cfg, ref_cfg, roughness, ds.attrs["config_source"],
+                                 ds.attrs["reference_source"])  # fmt: skip
     return IsolationResult(dataset=ds, notes=findings(ds))
+
+
+def reference_source(
+    cfg: SimulationConfig, reference: str | Path | SimulationConfig | None
+) -> str:
+    """The reference track in a few words: ``direct fixation``, ``file stiff.toml`` or
+    ``the given configuration`` (None: ``cfg.isolation.reference``)."""
+    reference = cfg.isolation.reference if reference is None else reference
+    if isinstance(reference, SimulationConfig):
+        return "the given configuration"
+    if reference == "direct_fixation":
+        return "direct fixation"
+    return f"file {Path(reference).name}"
 
 
 def band_metric(label: float) -> str:

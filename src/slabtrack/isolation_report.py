@@ -278,11 +278,29 @@ def _differences(ds: xr.Dataset, diff: np.ndarray, both: np.ndarray) -> list[str
     return out
 
 
+def case_text(cfg, ref_cfg, roughness, source: str, reference: str) -> str:  # noqa: ANN001
+    """Which case an isolation analysis is, in three lines (figures and report.md):
+    source, train and slab track; the reference track; the roughness used."""
+    from .plotting import irregularity_text, load_text, track_text
+
+    used = irregularity_text(cfg.with_updates(roughness.updates))
+    if roughness.updates:  # a smooth rail: isolation.roughness gave the spectrum
+        used += f" (isolation.roughness = {cfg.isolation.roughness!r})"
+    against = track_text(ref_cfg)  # "direct fixation: ..." names itself
+    if not against.startswith(reference):
+        against = f"{reference}: {against}"
+    return (f"{source}: {load_text(cfg)} at {cfg.vehicle.speed * 3.6:.4g} km/h on "
+            f"{cfg.track.length:g} m, {track_text(cfg)}\n"
+            f"against {against}\nroughness: {used}")
+
+
 def plot_isolation(ds: xr.Dataset, out_dir: Path) -> dict[str, Path]:
-    """Receptance, transmissibility and IL bar chart figures (PNG)."""
-    from .plotting import _pyplot
+    """Receptance, transmissibility and IL bar chart figures (PNG), each titled with the
+    case (``ds.attrs["case"]``)."""
+    from .plotting import _pyplot, _wrap
 
     plt = _pyplot()
+    case = _wrap(ds.attrs.get("case", ""), 110)
     f = ds.frequency.values
     paths = {}
     labels = {"slab": "floating slab", "reference": "reference"}
@@ -300,6 +318,7 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path) -> dict[str, Path]:
     ax1.set_title(f"rail receptance at x = {ds.attrs['sensor']:g} m")
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3, which="both")
+    fig.suptitle(case, fontsize="small")
     paths["receptance"] = out_dir / "receptance.png"
     fig.savefig(paths["receptance"], dpi=110)
     plt.close(fig)
@@ -317,6 +336,7 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path) -> dict[str, Path]:
     ax.set_title("force transmissibility to the invert")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize="small")
+    fig.suptitle(case, fontsize="small")
     paths["transmissibility"] = out_dir / "transmissibility.png"
     fig.savefig(paths["transmissibility"], dpi=110)
     plt.close(fig)
@@ -344,6 +364,7 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path) -> dict[str, Path]:
     )
     ax.grid(alpha=0.3, axis="y")
     ax.legend(fontsize="small")
+    fig.suptitle(case, fontsize="small")
     paths["insertion_loss"] = out_dir / "insertion_loss.png"
     fig.savefig(paths["insertion_loss"], dpi=110)
     plt.close(fig)
@@ -374,6 +395,8 @@ def report_text(result) -> str:  # noqa: ANN001
     lines = [
         "# Vibration isolation of the floating slab",
         "",
+        *(["## Case", "", *[f"- {line}" for line in ds.attrs["case"].splitlines()], "",
+           "## Results", ""] if "case" in ds.attrs else []),  # fmt: skip
         f"- slab natural frequency f0: {ds.attrs['slab_frequency']:.2f} Hz",
         f"- isolation onset sqrt(2) f0: {ds.attrs['isolation_onset']:.2f} Hz",
         f"- insertion loss 20-100 Hz: {ds.attrs['insertion_loss_20_100']:.1f} dB "
