@@ -13,4 +13,6 @@ ds = result.dataset
 
 print(f"slab natural frequency f0 = {ds.attrs['slab_frequency']:.2f} Hz")
 print(f"insertion loss 20-100 Hz = {result.insertion_loss_20_100:.1f} dB")
-print(result.band_table().round(1).to_string(index=False))
+table = result.band_table()  # the band labels are the nominal 1/3-octave centres
+print(table.to_string(index=False, formatters={"band_Hz": "{:g}".format},
+                      float_format="{:.1f}".format))

@@ -6,6 +6,8 @@ again computes nothing and gives the same table.  The cases run in worker proces
 (dask.distributed), hence the ``if __name__ == "__main__"`` guard.
 """
 
+import pandas as pd
+
 from slabtrack.studies import build_study, collect, run_study
 
 SPEC = {
@@ -26,12 +28,18 @@ def main():
     summary = run_study(study, "study_out", workers=1)
     print(f"{summary['computed']} cases computed, {summary['skipped']} found on disk")
 
-    table = collect(study, "study_out")
-    table["slab_mm"] = 1e3 * table.max_slab_deflection
-    print(table[["bearings.stiffness", "slab.thickness", "slab_mm", "slab_frequency"]])
+    table = collect(study, "study_out")  # SI units, one row per case
+    shown = {  # engineering units for reading
+        "k2 [MN/m²]": table["bearings.stiffness"] / 1e6,
+        "slab d [m]": table["slab.thickness"],
+        "max slab deflection [mm]": 1e3 * table.max_slab_deflection,
+        "f0 [Hz]": table.slab_frequency,
+    }
+    print(pd.DataFrame(shown).to_string(index=False, float_format="{:.3f}".format))
 
-    soft = table[table["bearings.stiffness"] == 25e6].slab_mm.mean()
-    stiff = table[table["bearings.stiffness"] == 110e6].slab_mm.mean()
+    slab = table.max_slab_deflection
+    soft = slab[table["bearings.stiffness"] == 25e6].mean()
+    stiff = slab[table["bearings.stiffness"] == 110e6].mean()
     print(f"softer bearings: the slab deflects {soft / stiff:.3f} times as much")
     return soft / stiff
 

@@ -18,6 +18,7 @@ Expected errors print one or a few lines on stderr and no traceback;
 
 from __future__ import annotations
 
+import math
 import signal
 import sys
 import time
@@ -556,12 +557,17 @@ def _print_isolation(result) -> None:  # noqa: ANN001
         cols += ["IL pass-by [dB]"]
     for col in cols:
         table.add_column(escape(col), justify="right")
+    unresolved = False
     for row in result.band_table().itertuples(index=False):
-        values = [f"{row[0]:g}"] + [f"{v:.1f}" for v in row[1:4]]
-        if "insertion_loss_passby" in ds:
-            values.append(f"{row[-1]:.1f}")
-        table.add_row(*values)
+        numbers = list(row[1:4]) + ([row[-1]] if "insertion_loss_passby" in ds else [])
+        unresolved |= not all(map(math.isfinite, numbers))
+        table.add_row(f"{row[0]:g}", *(f"{v:.1f}" if math.isfinite(v) else "–" for v in numbers))
+    for line in ds.attrs.get("case", "").splitlines():
+        out.print(line, markup=False, highlight=False)
     out.print(table)
+    if unresolved:
+        out.print("–: a band the pass-by's window does not resolve (see report.md)",
+                  markup=False)  # fmt: skip
     for note in result.notes:
         out.print(f"- {note}", markup=False, highlight=False)
 
