@@ -349,6 +349,7 @@ def test_scheduler_down_or_empty_fails_in_bounded_time(tmp_path, capsys, monkeyp
                            monkeypatch)  # fmt: skip
     assert code == 1 and "no Dask scheduler answered" in err and "Traceback" not in err
     assert time.perf_counter() - started < 20
+    assert not out.exists()  # nothing computed: no study folder left behind
     from dask.distributed import LocalCluster
 
     with LocalCluster(n_workers=0, processes=True, dashboard_address=":0") as empty:
@@ -357,6 +358,40 @@ def test_scheduler_down_or_empty_fails_in_bounded_time(tmp_path, capsys, monkeyp
                                 "--worker-timeout", "1"], capsys, monkeypatch)  # fmt: skip
     assert code == 1 and "has no workers after 1 s" in err and "Traceback" not in err
     assert list((out / "cases").glob("*.json")) == []
+
+
+def test_a_server_that_is_not_a_scheduler_is_named(tmp_path, capsys, monkeypatch):
+    """Something that answers at the address in another protocol (an HTTP proxy, as on
+    some networks): exit 1, one line saying it is not a Dask scheduler, no folder."""
+    import socket
+    import threading
+
+    server = socket.socket()
+    server.bind(("127.0.0.1", 0))
+    server.listen()
+
+    def answer() -> None:
+        while True:
+            try:
+                conn, _ = server.accept()
+            except OSError:
+                return
+            conn.sendall(b"HTTP/1.0 426 Upgrade Required\r\nServer: proxy\r\n\r\n" * 8)
+            conn.close()
+
+    threading.Thread(target=answer, daemon=True).start()
+    study_file = tmp_path / "tiny.toml"
+    study_file.write_text(STUDY)
+    out = tmp_path / "out"
+    try:
+        code, _, err = run_cli(["sweep", str(study_file), "--out", str(out), "-q",
+                                "--scheduler", f"tcp://127.0.0.1:{server.getsockname()[1]}",
+                                "--connect-timeout", "2"], capsys, monkeypatch)  # fmt: skip
+    finally:
+        server.close()
+    assert code == 1 and "Traceback" not in err, err
+    assert "is not a Dask scheduler" in err, err
+    assert not out.exists()
 
 
 def test_simulate_validates_an_edited_configuration():

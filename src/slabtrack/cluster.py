@@ -122,6 +122,13 @@ def dask_client(
                     f"{connect_timeout:g} s (is it running? start one with `dask scheduler`; "
                     f"--connect-timeout sets the wait) [{type(exc).__name__}]"
                 ) from None
+            except Exception as exc:  # noqa: BLE001 - something answered, not in Dask's words
+                # (an HTTP proxy's reply read as a Dask frame gives a MemoryError, say)
+                raise SchedulerError(
+                    f"--scheduler {scheduler}: what answers at {address} is not a Dask "
+                    f"scheduler (its reply could not be read: {type(exc).__name__}); check "
+                    "the address and port (`dask scheduler` prints it)"
+                ) from None
             try:
                 client.wait_for_workers(1, timeout=worker_timeout)
             except (OSError, TimeoutError) as exc:

@@ -409,6 +409,7 @@ def run_study(
     out_dir = Path(out_dir)
     if scheduler is not None:
         dask_cluster.scheduler_address(scheduler)  # malformed: before anything is written
+    new_folder = not out_dir.exists()
     claim_folder(out_dir, study.name, [c.digest for c in study.cases], force)
     (out_dir / "cases").mkdir(parents=True, exist_ok=True)
     remove_stale_temporaries(out_dir / "cases", ".json")  # left by a killed run
@@ -429,24 +430,41 @@ def run_study(
             "worker_timeout": dask_cluster.WORKER_TIMEOUT
             if worker_timeout is None else worker_timeout,
         }  # fmt: skip
-        with dask_cluster.dask_client(scheduler, workers, **timeouts) as client:
-            futures = {
-                client.submit(run_case, json.dumps(c.config.model_dump(mode="json")),
-                              key=f"case-{c.digest}", pure=False): c
-                for c in todo
-            }  # fmt: skip
-            for future in as_completed(futures):
-                outcome = future.result()
-                _write_case(out_dir, futures[future], outcome)
-                failed += outcome["status"] != "ok"
-                for message in outcome.get("warnings", []):
-                    said[message] = said.get(message, 0) + 1
-                done += 1
-                if progress is not None:
-                    progress(done, total)
+        try:
+            with dask_cluster.dask_client(scheduler, workers, **timeouts) as client:
+                futures = {
+                    client.submit(run_case, json.dumps(c.config.model_dump(mode="json")),
+                                  key=f"case-{c.digest}", pure=False): c
+                    for c in todo
+                }  # fmt: skip
+                for future in as_completed(futures):
+                    outcome = future.result()
+                    _write_case(out_dir, futures[future], outcome)
+                    failed += outcome["status"] != "ok"
+                    for message in outcome.get("warnings", []):
+                        said[message] = said.get(message, 0) + 1
+                    done += 1
+                    if progress is not None:
+                        progress(done, total)
+        except dask_cluster.SchedulerError:  # raised before any case ran
+            if new_folder:
+                _remove_empty_study(out_dir)  # leave no folder behind
+            raise
     return {"computed": len(todo), "skipped": total - len(todo), "failed": failed,
             "seconds": time.perf_counter() - started, "rejected": rejected,
             "warnings": said}  # fmt: skip
+
+
+def _remove_empty_study(out_dir: Path) -> None:
+    """Remove a study folder this run created, when it holds no case record."""
+    from .records import STUDY_FILE
+
+    cases = out_dir / "cases"
+    if cases.is_dir() and not any(cases.iterdir()):
+        cases.rmdir()
+    (out_dir / STUDY_FILE).unlink(missing_ok=True)
+    if not any(out_dir.iterdir()):
+        out_dir.rmdir()
 
 
 # ---- collecting ---------------------------------------------------------------------
