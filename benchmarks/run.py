@@ -167,11 +167,12 @@ def scaling(quick: bool, repeats: int) -> dict:
 
 
 def _cli(*args: str, cwd: Path | None = None) -> float:
-    """Wall seconds of one ``slabtrack`` process, of the package this script imported."""
+    """Wall seconds of one ``slabtrack`` process, of the package this script imported
+    (``python -m slabtrack``: the console entry point, as the installed command runs)."""
     path = [str(Path(slabtrack.__file__).resolve().parent.parent), os.environ.get("PYTHONPATH")]
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in path if p)}
     started = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "slabtrack.cli", *args], check=True, cwd=cwd,
+    subprocess.run([sys.executable, "-m", "slabtrack", *args], check=True, cwd=cwd,
                    env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
     return time.perf_counter() - started
 

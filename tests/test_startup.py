@@ -262,3 +262,11 @@ def test_sweep_prints_each_distinct_warning_of_its_cases_once(tmp_path, capsys, 
     assert "warning (3 of 4 cases): no axle passes the sensor at x = 20 m" in lines
     assert "warning (1 of 4 cases): solver.time_step = 0.001 s" in lines
     assert len(lines) == 2 and "PhysicsWarning" not in err
+
+
+def test_python_dash_m_slabtrack_is_the_command():
+    """``python -m slabtrack`` runs the console entry point (what the benchmarks time)."""
+    env = {**os.environ, "PYTHONPATH": str(SRC)}
+    proc = subprocess.run([sys.executable, "-m", "slabtrack", "--help"], capture_output=True,
+                          text=True, env=env)  # fmt: skip
+    assert proc.returncode == 0 and "run" in proc.stdout and "isolation" in proc.stdout
