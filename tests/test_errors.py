@@ -263,3 +263,13 @@ def test_property_load_then_run_is_finite_or_a_documented_error(updates):
             assert np.all(np.isfinite(res.dataset[name].values)), name
     else:
         assert res.message
+
+
+def test_simulate_can_leave_the_warnings_to_its_caller():
+    """warn=False: the run draws no PhysicsWarning (the suite makes one an error); the
+    sentences are those of checks.physics_warnings, which a study's workers record."""
+    cfg = small_config(**{"output.sensors": [39.0], "solver.duration": 0.002})
+    assert any("no axle passes" in m for m in physics_warnings(cfg))
+    assert slabtrack.simulate(cfg, warn=False).success
+    with pytest.warns(PhysicsWarning, match="no axle passes"):
+        slabtrack.simulate(cfg)

@@ -357,7 +357,7 @@ def test_scheduler_down_or_empty_fails_in_bounded_time(tmp_path, capsys, monkeyp
                                 "--scheduler", empty.scheduler_address,
                                 "--worker-timeout", "1"], capsys, monkeypatch)  # fmt: skip
     assert code == 1 and "has no workers after 1 s" in err and "Traceback" not in err
-    assert list((out / "cases").glob("*.json")) == []
+    assert not out.exists()  # no case ran: no study folder left behind
 
 
 def test_a_server_that_is_not_a_scheduler_is_named(tmp_path, capsys, monkeypatch):
@@ -370,14 +370,16 @@ def test_a_server_that_is_not_a_scheduler_is_named(tmp_path, capsys, monkeypatch
     server.bind(("127.0.0.1", 0))
     server.listen()
 
-    def answer() -> None:
+    connections = []
+
+    def answer() -> None:  # a reply in another protocol, the connection kept open
         while True:
             try:
                 conn, _ = server.accept()
             except OSError:
                 return
             conn.sendall(b"HTTP/1.0 426 Upgrade Required\r\nServer: proxy\r\n\r\n" * 8)
-            conn.close()
+            connections.append(conn)
 
     threading.Thread(target=answer, daemon=True).start()
     study_file = tmp_path / "tiny.toml"
@@ -389,6 +391,8 @@ def test_a_server_that_is_not_a_scheduler_is_named(tmp_path, capsys, monkeypatch
                                 "--connect-timeout", "2"], capsys, monkeypatch)  # fmt: skip
     finally:
         server.close()
+        for conn in connections:
+            conn.close()
     assert code == 1 and "Traceback" not in err, err
     assert "is not a Dask scheduler" in err, err
     assert not out.exists()

@@ -226,17 +226,19 @@ def test_validate_shows_progress_and_keeps_the_units(tmp_path, capsys, monkeypat
 
 
 @pytest.mark.parametrize(
-    ("options", "said"),
-    [([], "cluster start included"),
-     (["--scheduler", "tcp://127.0.0.1:8786"], "connection to the scheduler included")],
+    ("options", "computed", "said"),
+    [([], 2, "cluster start included"),
+     (["--scheduler", "tcp://127.0.0.1:8786"], 2, "connection to the scheduler included"),
+     (["--scheduler", "tcp://127.0.0.1:8786"], 0, "nothing to compute, so no cluster was")],
 )  # fmt: skip
-def test_sweep_says_what_its_wall_time_includes(options, said, tmp_path, capsys, monkeypatch):
+def test_sweep_says_what_its_wall_time_includes(options, computed, said, tmp_path, capsys,
+                                                monkeypatch):  # fmt: skip
     from types import SimpleNamespace
 
     from slabtrack import studies
 
     monkeypatch.setattr(studies, "load_study", lambda path: SimpleNamespace(cases=[1, 2]))
-    summary = {"computed": 2, "skipped": 0, "failed": 0, "warnings": {}}
+    summary = {"computed": computed, "skipped": 2 - computed, "failed": 0, "warnings": {}}
     monkeypatch.setattr(studies, "run_study", lambda *a, **k: summary)
     monkeypatch.setattr(studies, "write_outputs", lambda study, out: {"csv": out / "x.csv"})
     code, out, err = run_cli(["sweep", "-q", "--out", str(tmp_path), *options], capsys,
@@ -244,6 +246,7 @@ def test_sweep_says_what_its_wall_time_includes(options, said, tmp_path, capsys,
     assert code == 0, err
     assert said in out
     assert ("cluster start" in out) == (not options)
+    assert ("included" in out) == (computed > 0)
 
 
 def test_sweep_prints_each_distinct_warning_of_its_cases_once(tmp_path, capsys, monkeypatch):

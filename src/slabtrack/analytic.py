@@ -1032,11 +1032,12 @@ def critical_speeds(beam: DoubleBeam) -> np.ndarray:
     for branch in (0, 1):
         c = phase_velocity(np.exp(log_xi), branch)
         for i in np.flatnonzero((c[1:-1] < c[:-2]) & (c[1:-1] <= c[2:])) + 1:
-            # the vertex of the parabola through the three grid values: its abscissa
-            # is off the minimum by O(h^3), so c there is the minimum to O(h^6)
+            # the vertex of the parabola through the three grid values (c[i] below its
+            # left and not above its right neighbour, so the curvature is > 0 and the
+            # step within h/2): its abscissa is off the minimum by O(h^2), so c there is
+            # the minimum to O(h^4), 1e-10 here
             curvature = c[i - 1] - 2.0 * c[i] + c[i + 1]
-            step = 0.5 * h * (c[i - 1] - c[i + 1]) / curvature if curvature > 0 else 0.0
-            vertex = log_xi[i] + float(np.clip(step, -h, h))
+            vertex = log_xi[i] + 0.5 * h * (c[i - 1] - c[i + 1]) / curvature
             found.append(float(min(phase_velocity(np.exp(np.array([vertex])), branch)[0], c[i])))
     return np.sort(np.asarray(found))
 

@@ -566,8 +566,8 @@ def _print_isolation(result) -> None:  # noqa: ANN001
         out.print(line, markup=False, highlight=False)
     out.print(table)
     if unresolved:
-        out.print("–: a band the pass-by's window does not resolve (see report.md)",
-                  markup=False)  # fmt: skip
+        out.print("–: no value (a band the pass-by's window does not resolve, or one the "
+                  "roughness spectrum does not reach; see report.md)", markup=False)  # fmt: skip
     for note in result.notes:
         out.print(f"- {note}", markup=False, highlight=False)
 

@@ -199,8 +199,10 @@ def atomic_write(
 def write_netcdf(dataset: Any, path: str | Path) -> None:
     """Write an ``xarray.Dataset`` to a NetCDF-4 file at ``path``.
 
-    The file is the one ``dataset.to_netcdf(path)`` writes: the same xarray
-    netCDF4 store, encoding and lock (``tests/test_results.py`` compares them).
+    The file is the one ``dataset.to_netcdf(path)`` writes for slabtrack's datasets:
+    the same xarray netCDF4 store and encoding, under xarray's global netCDF4 lock
+    (``tests/test_startup.py`` compares the files; unlike ``to_netcdf`` it neither
+    validates attribute types first nor keeps ``encoding["unlimited_dims"]``).
     The route skips ``to_netcdf``'s question which dask scheduler is active,
     which imports ``dask.distributed`` (0.12 - 0.16 s of a run's start-up here); a
     dataset holding dask arrays, or an xarray without that store, goes through

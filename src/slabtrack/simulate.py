@@ -16,6 +16,7 @@ def simulate(
     config: SimulationConfig | str | Path | None = None,
     *,
     progress: Callable[[int, int], None] | None = None,
+    warn: bool = True,
 ) -> Result:
     """Run one coupled vehicle - floating slab track simulation.
 
@@ -25,6 +26,10 @@ def simulate(
         The configuration, a TOML file to load, or None for the paper's base case.
     progress : callable, optional
         ``progress(steps_done, n_steps)``, called between chunks of steps.
+    warn : bool, optional
+        Emit the configuration's :class:`PhysicsWarning` s (the sentences of
+        :func:`slabtrack.checks.physics_warnings`); False for a caller that collects
+        them itself, as a study's workers do.
 
     Returns
     -------
@@ -44,6 +49,6 @@ def simulate(
         config = validate(config.model_dump())
     else:
         config = load_config(config)
-    for message in physics_warnings(config):
+    for message in physics_warnings(config) if warn else ():
         warnings.warn(message, PhysicsWarning, stacklevel=2)
     return result_from_raw(run(config, progress=progress))

@@ -25,7 +25,6 @@ import itertools
 import json
 import math
 import time
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -244,26 +243,27 @@ def _default_bands(base: SimulationConfig) -> tuple[str, ...]:
 
 def run_case(config_json: str) -> dict:
     """Run one case (on a worker): metrics and wall time, or the error."""
+    from .checks import physics_warnings
     from .config import validate
     from .simulate import simulate
 
     started = time.perf_counter()
-    caught: list[warnings.WarningMessage] = []
+    said: list[str] = []  # the case's physics warnings: recorded, printed once by the CLI
 
     def outcome(**fields: Any) -> dict:
-        said = sorted({str(w.message) for w in caught})  # recorded, printed once by the CLI
         return {**fields, "warnings": said, "wall_time": time.perf_counter() - started}
 
     try:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
-            cfg = validate(json.loads(config_json))
-            res = simulate(cfg)
-            if not res.success:
-                return outcome(status="failed", error=res.message)
-            from .isolation import isolation_metrics
+        cfg = validate(json.loads(config_json))
+        # asked of the checks, not caught from the warnings module, whose state is the
+        # process's: a worker running cases in threads would mix them up
+        said = physics_warnings(cfg)
+        res = simulate(cfg, warn=False)
+        if not res.success:
+            return outcome(status="failed", error=res.message)
+        from .isolation import isolation_metrics
 
-            metrics = {**res.metrics(), **isolation_metrics(cfg)}
+        metrics = {**res.metrics(), **isolation_metrics(cfg)}
         metrics = {k: v for k, v in metrics.items() if math.isfinite(v)}
         return outcome(status="ok", metrics=metrics, error="")
     except Exception as exc:  # noqa: BLE001 - recorded, the study goes on
