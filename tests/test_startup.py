@@ -254,7 +254,8 @@ def test_sweep_prints_each_distinct_warning_of_its_cases_once(tmp_path, capsys, 
 
     from slabtrack import studies
 
-    said = {"no axle passes the sensor at x = 20 m": 3, "solver.time_step = 0.001 s": 1}
+    said = {"no axle passes the sensor at x = 20 m": 3, "solver.time_step = 0.001 s": 1,
+            "bounce frequency 23 Hz": 2, "bounce frequency 27.2 Hz": 1}
     monkeypatch.setattr(studies, "load_study", lambda path: SimpleNamespace(cases=[1] * 4))
     summary = {"computed": 4, "skipped": 0, "failed": 0, "warnings": said}
     monkeypatch.setattr(studies, "run_study", lambda *a, **k: summary)
@@ -264,7 +265,9 @@ def test_sweep_prints_each_distinct_warning_of_its_cases_once(tmp_path, capsys, 
     lines = err.splitlines()
     assert "warning (3 of 4 cases): no axle passes the sensor at x = 20 m" in lines
     assert "warning (1 of 4 cases): solver.time_step = 0.001 s" in lines
-    assert len(lines) == 2 and "PhysicsWarning" not in err
+    assert any(line.startswith("warning (3 of 4 cases): bounce frequency 23 Hz [2 variants")
+               for line in lines)  # fmt: skip
+    assert len(lines) == 3 and "PhysicsWarning" not in err
 
 
 def test_python_dash_m_slabtrack_is_the_command():

@@ -388,9 +388,8 @@ def sweep_command(
         ) from None
     except SchedulerError as exc:
         raise CliError(str(exc), FAILED) from None
-    for message, count in summary["warnings"].items():
-        err.print(f"warning ({count} of {summary['computed']} cases): {message}", markup=False,
-                  highlight=False)  # fmt: skip
+    for line in _warning_lines(summary["warnings"], summary["computed"], out_dir):
+        err.print(line, markup=False, highlight=False)
     with _Deferred():
         paths = write_outputs(study, out_dir)
     if not summary["computed"]:
@@ -410,6 +409,24 @@ def sweep_command(
     if _state["signal"] is not None:  # arrived while the outputs were written
         raise CliError(f"{_signal_name()} after the study; its results are saved",
                        _signal_code())  # fmt: skip
+
+
+def _warning_lines(said: dict[str, int], computed: int, out_dir: Path) -> list[str]:
+    """One line per kind of warning of a study's cases: messages that differ only in
+    their numbers (a case's own frequencies, say) are one kind, counted together."""
+    import re
+
+    kinds: dict[str, list[tuple[str, int]]] = {}
+    for message, count in said.items():
+        kinds.setdefault(re.sub(r"\d+(\.\d+)?(e[-+]?\d+)?", "#", message), []).append(
+            (message, count))  # fmt: skip
+    lines = []
+    for variants in kinds.values():
+        first, count = variants[0][0], sum(n for _, n in variants)
+        more = (f" [{len(variants)} variants with each case's own numbers: see the records "
+                f"in {out_dir}/cases]" if len(variants) > 1 else "")  # fmt: skip
+        lines.append(f"warning ({count} of {computed} cases): {first}{more}")
+    return lines
 
 
 def _run_study_with_progress(run_study, study, out_dir, workers, scheduler, retry, quiet, options):  # noqa: ANN001, ANN202, E501
