@@ -46,6 +46,7 @@ Moving roughness
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, NamedTuple
 
 import numpy as np
 import scipy.linalg
@@ -153,23 +154,10 @@ def track_response(
     -------
     TrackResponse
     """
-    from .solver.banded import bandwidth
     from .solver.harmonic import solve_frequencies
 
-    track = track or _assemble(cfg)
-    f = frequencies(frequency)
-    xf = _positions(force_positions, cfg.track.length, "force")
-    xr = xf if response_positions is None else _positions(
-        response_positions, cfg.track.length, "response")  # fmt: skip
-    bw = bandwidth(abs(track.stiffness) + abs(track.mass) + abs(track.damping))
-    kb, cb, mb = (_band_storage(a, bw) for a in (track.stiffness, track.damping, track.mass))
-    rhs = np.stack([track.point_vector(x) for x in xf], axis=1)
-    rail_rows = _rows(track, xr, "rail")
-    slab_rows = _rows(track, xr, "slab") if track.has_slab else None
-    beam, _, k_s, c_s = _support_layer(cfg)
-    if density:
-        x_inv = support_positions(cfg, track)
-        inv_rows = _rows(track, x_inv, beam)
+    track, f, xf, xr, bw, (kb, cb, mb), rhs, rail_rows, slab_rows, (k_s, c_s), x_inv, inv_rows = (
+        _response_setup(cfg, frequency, force_positions, response_positions, track, density))
     omega = 2 * np.pi * f
     g = sp.csr_matrix(np.stack([track.foundation_stiffness, track.foundation_damping]))
     parts = [rail_rows, g] + ([slab_rows] if slab_rows is not None else [])
@@ -186,8 +174,46 @@ def track_response(
     return TrackResponse(
         frequency=f, force_positions=xf, response_positions=np.asarray(xr, dtype=float),
         rail=rail, slab=slab, invert_force=invert,
-        invert_x=x_inv if density else None, invert_force_density=dens,
+        invert_x=x_inv, invert_force_density=dens,
     )  # fmt: skip
+
+
+class _ResponseSetup(NamedTuple):
+    """What both solvers of the harmonic track response start from."""
+
+    track: TrackModel
+    frequency: np.ndarray  # [Hz], checked
+    force_x: np.ndarray  # unit-force positions [m], checked
+    response_x: np.ndarray  # response positions [m], checked
+    bandwidth: int
+    bands: tuple[np.ndarray, np.ndarray, np.ndarray]  # band storage of K, C, M
+    rhs: np.ndarray  # one unit force per column
+    rail_rows: Any  # rows reading the rail deflections at response_x
+    slab_rows: Any  # the same for the slab, None without one
+    support: tuple[Any, Any]  # k and c of the support layer
+    invert_x: np.ndarray | None  # support positions (with density, else None)
+    invert_rows: Any  # their rows (with density, else None)
+
+
+def _response_setup(cfg, frequency, force_positions, response_positions, track, density):  # noqa: ANN001, ANN202
+    """The :class:`_ResponseSetup` of a harmonic track response."""
+    from .solver.banded import bandwidth
+
+    track = track or _assemble(cfg)
+    f = frequencies(frequency)
+    xf = _positions(force_positions, cfg.track.length, "force")
+    xr = xf if response_positions is None else _positions(
+        response_positions, cfg.track.length, "response")  # fmt: skip
+    bw = bandwidth(abs(track.stiffness) + abs(track.mass) + abs(track.damping))
+    bands = tuple(_band_storage(a, bw) for a in (track.stiffness, track.damping, track.mass))
+    rhs = np.stack([track.point_vector(x) for x in xf], axis=1)
+    rail_rows = _rows(track, xr, "rail")
+    slab_rows = _rows(track, xr, "slab") if track.has_slab else None
+    beam, _, k_s, c_s = _support_layer(cfg)
+    x_inv = support_positions(cfg, track) if density else None
+    inv_rows = _rows(track, x_inv, beam) if density else None
+    return _ResponseSetup(track, f, xf, xr, bw, bands, rhs, rail_rows, slab_rows, (k_s, c_s),
+                          x_inv, inv_rows)  # fmt: skip
 
 
 def _track_response_loop(
@@ -200,21 +226,9 @@ def _track_response_loop(
     density: bool = False,
 ) -> TrackResponse:
     """Reference for :func:`track_response`: one LAPACK ``gbsv`` per frequency (the tests)."""
-    from .solver.banded import bandwidth
-
-    track = track or _assemble(cfg)
-    f = np.atleast_1d(np.asarray(frequency, dtype=float))
-    xf = np.atleast_1d(np.asarray(force_positions, dtype=float))
-    xr = xf if response_positions is None else np.atleast_1d(np.asarray(response_positions))
-    bw = bandwidth(abs(track.stiffness) + abs(track.mass) + abs(track.damping))
-    kb, cb, mb = (_band_storage(a, bw) for a in (track.stiffness, track.damping, track.mass))
-    rhs = np.stack([track.point_vector(x) for x in xf], axis=1).astype(complex)
-    rail_rows = _rows(track, xr, "rail")
-    slab_rows = _rows(track, xr, "slab") if track.has_slab else None
-    beam, _, k_s, c_s = _support_layer(cfg)
-    if density:
-        x_inv = support_positions(cfg, track)
-        inv_rows = _rows(track, x_inv, beam)
+    track, f, xf, xr, bw, (kb, cb, mb), rhs, rail_rows, slab_rows, (k_s, c_s), x_inv, inv_rows = (
+        _response_setup(cfg, frequency, force_positions, response_positions, track, density))
+    rhs = rhs.astype(complex)
     n_f, m = f.size, xf.size
     rail = np.empty((n_f, xr.size, m), dtype=complex)
     slab = np.empty_like(rail) if slab_rows is not None else None
@@ -232,7 +246,7 @@ def _track_response_loop(
     return TrackResponse(
         frequency=f, force_positions=xf, response_positions=np.asarray(xr, dtype=float),
         rail=rail, slab=slab, invert_force=invert,
-        invert_x=x_inv if density else None, invert_force_density=dens,
+        invert_x=x_inv, invert_force_density=dens,
     )  # fmt: skip
 
 
