@@ -10,15 +10,12 @@ import numpy as np
 import xarray as xr
 
 from .bands import Bands, level_db, summed_level_difference
+from .results import labelled
 
 _ISO_14837_RANGES = ((1.0, 80.0, "ground-borne vibration (ISO 14837-1: 1-80 Hz)"),
                      (16.0, 250.0, "ground-borne noise (ISO 14837-1: 16-250 Hz)"))  # fmt: skip
 """Frequency ranges shaded on the IL chart [Hz]: perception of ground-borne vibration
 and of ground-borne noise, ISO 14837-1:2005, clauses 5.2 and 5.3."""
-
-
-def _var(dims: tuple[str, ...], data: Any, units: str, name: str) -> xr.Variable:
-    return xr.Variable(dims, np.asarray(data), attrs={"units": units, "long_name": name})
 
 
 def build_dataset(cfg, ref_cfg, roughness, s_r, bands: Bands, freq, preds, power,  # noqa: ANN001
@@ -40,30 +37,30 @@ def build_dataset(cfg, ref_cfg, roughness, s_r, bands: Bands, freq, preds, power
     contact = np.stack([level_db(band_power(freq, np.abs(preds[t].contact_force.sum(axis=1))
                                             ** 2 * s_r, bands)) for t in tracks])  # fmt: skip
     data = {
-        "contact_force_level": _var(("track", "band"), contact, "dB re 1 N",
+        "contact_force_level": labelled(("track", "band"), contact, "dB re 1 N",
                                     "1/3-octave level of the summed wheel-rail forces"),
-        "receptance": _var(("track", "frequency"), np.abs(receptance), "m/N",
+        "receptance": labelled(("track", "frequency"), np.abs(receptance), "m/N",
                            "rail point receptance magnitude at the first sensor"),
-        "receptance_phase": _var(("track", "frequency"), np.angle(receptance), "rad",
+        "receptance_phase": labelled(("track", "frequency"), np.angle(receptance), "rad",
                                  "rail point receptance phase (e^{i omega t}, down +)"),
-        "receptance_infinite": _var(
+        "receptance_infinite": labelled(
             ("track", "frequency"), np.abs(np.stack([infinite_receptance(c, freq)
                                                      for c in (cfg, ref_cfg)])), "m/N",
             "rail point receptance of the infinite track with the same (smeared) supports"),
-        "transmissibility": _var(("track", "frequency"), np.abs(trans), "1",
+        "transmissibility": labelled(("track", "frequency"), np.abs(trans), "1",
                                  "total invert force per unit rail force at the first sensor"),
-        "transmissibility_phase": _var(("track", "frequency"), np.angle(trans), "rad",
+        "transmissibility_phase": labelled(("track", "frequency"), np.angle(trans), "rad",
                                        "phase of the force transmissibility"),
-        "invert_force_per_roughness": _var(
+        "invert_force_per_roughness": labelled(
             ("track", "frequency"), np.abs(invert), "N/m",
             "total invert force per unit roughness amplitude (moving-roughness model)"),
-        "force_level": _var(("track", "band"), level, "dB re 1 N",
+        "force_level": labelled(("track", "band"), level, "dB re 1 N",
                             "1/3-octave invert force level, frequency-domain model"),
-        "insertion_loss": _var(("band",), il, "dB",
+        "insertion_loss": labelled(("band",), il, "dB",
                                "insertion loss L_ref - L_slab per band, frequency domain"),
-        "insertion_loss_spectrum": _var(("frequency",), il_f, "dB",
+        "insertion_loss_spectrum": labelled(("frequency",), il_f, "dB",
                                         "narrow-band insertion loss 20 log10|F_ref / F_slab|"),
-        "roughness_psd": _var(("frequency",), s_r, "m^2/Hz",
+        "roughness_psd": labelled(("frequency",), s_r, "m^2/Hz",
                               "rail roughness as the moving wheel sees it, S_r(k) / v"),
     }  # fmt: skip
     attrs: dict[str, Any] = {}
@@ -72,9 +69,9 @@ def build_dataset(cfg, ref_cfg, roughness, s_r, bands: Bands, freq, preds, power
         with np.errstate(invalid="ignore"):
             il_p = lp[1] - lp[0]
         il_p = np.where(np.isfinite(il), il_p, np.nan)  # no roughness input there
-        data["force_level_passby"] = _var(("track", "band"), lp, "dB re 1 N",
+        data["force_level_passby"] = labelled(("track", "band"), lp, "dB re 1 N",
                                           "1/3-octave invert force level, time-domain pass-by")
-        data["insertion_loss_passby"] = _var(("band",), il_p, "dB",
+        data["insertion_loss_passby"] = labelled(("band",), il_p, "dB",
                                              "insertion loss per band, time-domain pass-by")
         attrs["insertion_loss_20_100_passby"] = summed_level_difference(
             bands, runs["reference"].power, runs["slab"].power, 20, 100)
@@ -88,25 +85,25 @@ def build_dataset(cfg, ref_cfg, roughness, s_r, bands: Bands, freq, preds, power
         attrs["passby_contact_min"] = min(r.contact_min for r in runs.values())
         lr = np.stack([level_db(realised[t]) for t in tracks])
         with np.errstate(invalid="ignore"):
-            data["insertion_loss_realised"] = _var(
+            data["insertion_loss_realised"] = labelled(
                 ("band",), np.where(np.isfinite(il_p), lr[1] - lr[0], np.nan), "dB",
                 "frequency-domain IL driven by the roughness the pass-by met (its Welch PSD)")
         attrs["insertion_loss_20_100_realised"] = summed_level_difference(
             bands, realised["reference"], realised["slab"], 20, 100)
-        data["force_level_realised"] = _var(
+        data["force_level_realised"] = labelled(
             ("track", "band"), lr, "dB re 1 N",
             "frequency-domain band level driven by the roughness the pass-by met")
-        data["insertion_loss_position_spread"] = _var(
+        data["insertion_loss_position_spread"] = labelled(
             ("band",), spread, "dB", "largest change of the frequency-domain band IL when the "
             "train moves a quarter of the pass-by window along the finite track")
         attrs["passby_mesh_passing_frequency"] = cfg.vehicle.speed / runs["slab"].element_length
     f0 = slab_frequency(cfg) if cfg.track.type != "direct_fixation" else math.nan
     coords = {
-        "frequency": _var(("frequency",), freq, "Hz", "frequency"),
-        "band": _var(("band",), bands.nominal, "Hz", "1/3-octave band, nominal centre"),
-        "band_centre": _var(("band",), bands.centre, "Hz", "exact band centre (IEC 61260-1)"),
-        "band_lower": _var(("band",), bands.lower, "Hz", "band lower edge"),
-        "band_upper": _var(("band",), bands.upper, "Hz", "band upper edge"),
+        "frequency": labelled(("frequency",), freq, "Hz", "frequency"),
+        "band": labelled(("band",), bands.nominal, "Hz", "1/3-octave band, nominal centre"),
+        "band_centre": labelled(("band",), bands.centre, "Hz", "exact band centre (IEC 61260-1)"),
+        "band_lower": labelled(("band",), bands.lower, "Hz", "band lower edge"),
+        "band_upper": labelled(("band",), bands.upper, "Hz", "band upper edge"),
         "track": ("track", list(tracks)),
     }
     attrs.update({

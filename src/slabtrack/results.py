@@ -15,9 +15,13 @@ from .solver.driver import RawRun
 _BOUND = ["max", "min"]
 
 
-def _var(dims: tuple[str, ...], data: Any, units: str, name: str) -> xr.Variable:
-    # fastpath: the data is a numpy array already, so xarray need not ask whether it is
-    # a dask array, a question that imports dask.array (0.2 s of a run's start-up)
+def labelled(dims: tuple[str, ...], data: Any, units: str, name: str) -> xr.Variable:
+    """A variable of slabtrack's datasets: numpy data, its units and long name.
+
+    Built on xarray's fast path: the data is a numpy array already, so xarray need
+    not ask whether it is a dask array, a question that imports dask.array (0.2 s of
+    a run's start-up).
+    """
     return xr.Variable(dims, np.asarray(data), attrs={"units": units, "long_name": name},
                        fastpath=True)  # fmt: skip
 
@@ -51,8 +55,8 @@ def _moment_histories(raw: RawRun) -> dict[str, xr.Variable]:
             rows = slice((2 + q) * ns, (3 + q) * ns)
             values, bounds = -ei * raw.probes[:, 0, rows], -ei * raw.probe_extremes[::-1, rows]
         method = "Hermite curvature" if rule == "curvature" and q < 2 else "element equilibrium"
-        out[name] = _var(("time", "sensor"), values, units, f"{what}, from {method}")
-        out[f"{name}_range"] = _var(("bound", "sensor"), bounds, units, _range_name(what))
+        out[name] = labelled(("time", "sensor"), values, units, f"{what}, from {method}")
+        out[f"{name}_range"] = labelled(("bound", "sensor"), bounds, units, _range_name(what))
     return out
 
 
@@ -68,23 +72,23 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
     beams = (("rail", 0), ("slab", ns)) if track.has_slab else (("rail", 0),)
     for beam, offset in beams:
         for name, (col, units) in quantities.items():
-            data[f"{beam}_{name}"] = _var(
+            data[f"{beam}_{name}"] = labelled(
                 ("time", "sensor"), p[:, col, offset : offset + ns], units,
                 f"{beam} vertical {name} (positive down)",
             )  # fmt: skip
     data.update(_moment_histories(raw))
-    data["foundation_force"] = _var(
+    data["foundation_force"] = labelled(
         ("time",), raw.foundation, "N", "total force of the bearings on the foundation (down +)"
     )
     ext = raw.probe_extremes
-    data["rail_deflection_range"] = _var(
+    data["rail_deflection_range"] = labelled(
         ("bound", "sensor"), ext[:, :ns], "m", _range_name("rail deflection (positive down)")
     )
-    data["slab_deflection_range"] = _var(
+    data["slab_deflection_range"] = labelled(
         ("bound", "sensor"), ext[:, ns : 2 * ns], "m",
         _range_name("slab deflection (positive down)"),
     )  # fmt: skip
-    data["foundation_force_range"] = _var(
+    data["foundation_force_range"] = labelled(
         ("bound",), raw.foundation_extremes, "N",
         _range_name("total force of the bearings on the foundation"),
     )  # fmt: skip
@@ -98,13 +102,13 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
         ("slab_moment", menv[2], menv[3], "N m"),
     )
     for name, high, low, units in envelopes:
-        data[f"{name}_max"] = _var(("x",), high, units, f"maximum over time of {name}")
-        data[f"{name}_min"] = _var(("x",), low, units, f"minimum over time of {name}")
+        data[f"{name}_max"] = labelled(("x",), high, units, f"maximum over time of {name}")
+        data[f"{name}_min"] = labelled(("x",), low, units, f"minimum over time of {name}")
     speed = cfg.vehicle.speed
     coords: dict[str, Any] = {
-        "time": _var(("time",), raw.time, "s", "time"),
-        "sensor": _var(("sensor",), sensors, "m", "sensor position along the track"),
-        "x": _var(("x",), track.node_x, "m", "position along the track"),
+        "time": labelled(("time",), raw.time, "s", "time"),
+        "sensor": labelled(("sensor",), sensors, "m", "sensor position along the track"),
+        "x": labelled(("x",), track.node_x, "m", "position along the track"),
         "bound": _coord("bound", _BOUND),
     }
     if raw.vehicle is not None:
@@ -117,32 +121,32 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
             attrs={"long_name": "SI unit of each vehicle DOF's displacement (m or rad)"},
             fastpath=True,
         )  # fmt: skip
-        data["contact_force"] = _var(
+        data["contact_force"] = labelled(
             ("time", "wheel"), raw.contact_force, "N", "wheel-rail contact force per wheelset"
         )
-        data["contact_force_range"] = _var(
+        data["contact_force_range"] = labelled(
             ("bound", "wheel"), raw.force_extremes, "N", _range_name("contact force per wheelset")
         )
-        data["wheel_position"] = _var(
+        data["wheel_position"] = labelled(
             ("time", "wheel"),
             raw.wheel_x0[None, :] + speed * raw.time[:, None],
             "m",
             "wheelset position along the track",
         )
         shape = (len(raw.time), raw.vehicle.count, raw.vehicle.dofs_per_vehicle)
-        data["vehicle_displacement"] = _var(
+        data["vehicle_displacement"] = labelled(
             ("time", "vehicle", "vehicle_dof"), raw.vehicle_state.reshape(shape),
             "m (bounce), rad (pitch): per DOF in vehicle_dof_units",
             "vehicle DOFs (positive down, pitch positive front down)",
         )  # fmt: skip
-        data["vehicle_acceleration"] = _var(
+        data["vehicle_acceleration"] = labelled(
             ("time", "vehicle", "vehicle_dof"), raw.vehicle_acceleration.reshape(shape),
             "m/s^2 (bounce), rad/s^2 (pitch): vehicle_dof_units per s^2",
             "vehicle DOF accelerations",
         )  # fmt: skip
     elif len(raw.load_x0):
         coords["load"] = _coord("load", np.arange(1, len(raw.load_x0) + 1))
-        data["load_position"] = _var(
+        data["load_position"] = labelled(
             ("time", "load"),
             raw.load_x0[None, :] + speed * raw.time[:, None],
             "m",
