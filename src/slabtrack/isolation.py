@@ -385,9 +385,8 @@ def run_passby(
 
     from .simulate import simulate
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # the physics guards were checked on the slab config
-        result = simulate(cfg, progress=progress)
+    # the physics guards were checked on the slab configuration
+    result = simulate(cfg, progress=progress, warn=False)
     if not result.success:
         raise RuntimeError(f"pass-by on the {cfg.track.type} track: {result.message}")
     ds = result.dataset
@@ -600,6 +599,7 @@ def isolation(
     passby: bool | None = None,
     progress: Callable[[str, int, int], None] | None = None,
     source: str | None = None,
+    warn: bool = True,
 ) -> IsolationResult:
     """Insertion loss of the floating slab of ``config`` against ``reference``.
 
@@ -616,6 +616,9 @@ def isolation(
     source : str, optional
         Where ``config`` comes from, for the figures and the report (default: the
         file's name, or the preset it equals or is nearest to).
+    warn : bool, optional
+        Emit the configuration's :class:`IsolationWarning` s
+        (:func:`isolation_warnings`); False for a caller that needs none.
 
     Returns
     -------
@@ -635,7 +638,7 @@ def isolation(
     problems = isolation_problems(ref_cfg)
     if problems:
         raise _as_reference(problems)
-    for message in isolation_warnings(cfg):
+    for message in isolation_warnings(cfg) if warn else ():
         warnings.warn(message, IsolationWarning, stacklevel=2)
     roughness = rail_roughness(cfg)
     bands = third_octave_bands(cfg.isolation.band_min, cfg.isolation.band_max)
@@ -707,9 +710,7 @@ def isolation_metrics(cfg: SimulationConfig) -> dict[str, float]:
             or cfg.vehicle.speed <= 0
             or cfg.irregularity.type not in ("smooth", "fra", "german")):  # fmt: skip
         return {}
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", IsolationWarning)
-        ds = isolation(cfg, passby=False).dataset
+    ds = isolation(cfg, passby=False, warn=False).dataset
     out = {"slab_frequency": float(ds.attrs["slab_frequency"]),
            "insertion_loss_20_100": float(ds.attrs["insertion_loss_20_100"])}  # fmt: skip
     for label, value in zip(ds.band.values, ds.insertion_loss.values, strict=True):

@@ -10,14 +10,12 @@ from __future__ import annotations
 
 import math
 import time
-import warnings
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from . import analytic
-from .checks import PhysicsWarning
 from .config import SimulationConfig, load_config
 from .track.model import double_beam
 
@@ -143,9 +141,7 @@ def fe_maxima(cfg: SimulationConfig) -> tuple[dict, int, float]:
     from .simulate import simulate
 
     started = time.perf_counter()
-    with warnings.catch_warnings():  # long tracks near the critical speed are intended here
-        warnings.simplefilter("ignore", PhysicsWarning)
-        res = simulate(cfg)
+    res = simulate(cfg, warn=False)  # long tracks near the critical speed are intended here
     if not res.success:
         raise RuntimeError(f"validation run failed: {res.message}")
     return maxima_per_kn(res), int(res.dataset.attrs["steps_done"]), time.perf_counter() - started
