@@ -386,3 +386,18 @@ def test_direct_fixation_matches_hetenyi():
     beta = (k / (4 * ei)) ** 0.25
     assert m["max_rail_deflection"] == pytest.approx(1e5 * beta / (2 * k), rel=1e-3)
     assert m["max_rail_moment"] == pytest.approx(1e5 / (4 * beta), rel=1e-3)
+
+
+def test_isolation_can_leave_its_warnings_to_the_caller():
+    """warn=False (a study's metrics): none of the configuration's IsolationWarnings is
+    emitted; without it they are (a 1 m mesh is coarse for the 250 Hz band)."""
+    from slabtrack.isolation import isolation_warnings
+
+    cfg = small_config(**{"track.element_length": 1.0, "isolation.passby": False})
+    assert any("coarse for the rail's bending waves" in m for m in isolation_warnings(cfg))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        isolation(cfg, passby=False, warn=False)
+    assert not [w for w in caught if issubclass(w.category, IsolationWarning)]
+    with pytest.warns(IsolationWarning):
+        isolation(cfg, passby=False)
