@@ -30,9 +30,10 @@ def _range_name(what: str) -> str:
     return f"{what}: maximum and minimum over every time step (not only the samples)"
 
 
-def _coord(dim: str, values: Any) -> xr.Variable:
-    """An index coordinate without units (labels, counts)."""
-    return xr.Variable((dim,), np.asarray(values), fastpath=True)
+def _coord(dim: str, values: Any, long_name: str | None = None) -> xr.Variable:
+    """A coordinate along ``dim`` without units (labels, counts)."""
+    attrs = {"long_name": long_name} if long_name else None
+    return xr.Variable((dim,), np.asarray(values), attrs=attrs, fastpath=True)
 
 
 def _moment_histories(raw: RawRun) -> dict[str, xr.Variable]:
@@ -116,10 +117,9 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
         coords["wheel"] = _coord("wheel", np.arange(1, nw + 1))
         coords["vehicle"] = _coord("vehicle", np.arange(1, raw.vehicle.count + 1))
         coords["vehicle_dof"] = _coord("vehicle_dof", list(raw.vehicle.dof_names))
-        coords["vehicle_dof_units"] = xr.Variable(
-            ("vehicle_dof",), np.asarray(raw.vehicle.dof_units),
-            attrs={"long_name": "SI unit of each vehicle DOF's displacement (m or rad)"},
-            fastpath=True,
+        coords["vehicle_dof_units"] = _coord(
+            "vehicle_dof", raw.vehicle.dof_units,
+            "SI unit of each vehicle DOF's displacement (m or rad)",
         )  # fmt: skip
         data["contact_force"] = labelled(
             ("time", "wheel"), raw.contact_force, "N", "wheel-rail contact force per wheelset"
