@@ -12,6 +12,7 @@ asserted: the figures go in the README's Performance section.
 3. scaling: time per step against DOFs (track length 50 .. 2000 m) and against
    the number of vehicles (1 .. 8) -- run before (2), since numba code in a
    process that has loaded OpenSeesPy runs about 2x slower;
+   and a route (``fst-ends``) against the uniform floating slab of the same length;
 4. the default 36-case sweep, wall time with 1 and 2 workers (cluster start
    included);
 5. ``slabtrack run`` as a whole process, first call (empty numba cache) and
@@ -164,6 +165,22 @@ def scaling(quick: bool, repeats: int) -> dict:
     per_dof = [r["nanoseconds_per_dof_step"] for r in out_len]
     return {"track_length": out_len, "vehicles": out_veh,
             "per_dof_cost_ratio_max_over_min": max(per_dof) / min(per_dof)}  # fmt: skip
+
+
+def route(repeats: int) -> dict:
+    """The ``fst-ends`` route (direct fixation, floating slab, direct fixation) against the
+    uniform floating slab track of the same length, mesh, vehicle and run: time per step."""
+    out = {}
+    updates = {"solver.duration": 0.2, "output.sample_interval": 1e-2}
+    cfg = slabtrack.load_config(preset="fst-ends").with_updates(updates)
+    uniform = cfg.with_updates({"track.sections": []})
+    for name, case in (("route", cfg), ("uniform", uniform)):
+        t, n, sim = _median_advance(case, repeats)
+        out[name] = {"dofs": sim.track.n_dofs, "microseconds_per_step": 1e6 * t / n,
+                     "nanoseconds_per_dof_step": 1e9 * t / n / sim.track.n_dofs}  # fmt: skip
+    out["route_over_uniform_per_step"] = (out["route"]["microseconds_per_step"]
+                                          / out["uniform"]["microseconds_per_step"])  # fmt: skip
+    return out
 
 
 def _cli(*args: str, cwd: Path | None = None) -> float:
@@ -339,6 +356,7 @@ def machine() -> dict:
 BENCHMARKS = {  # the OpenSeesPy comparison after every other in-process timing (see there)
     "base_case": lambda a: base_case(a.repeats),
     "scaling": lambda a: scaling(a.quick, a.repeats),
+    "route": lambda a: route(a.repeats),
     "opensees": lambda a: opensees_comparison(a.repeats),
     "sweep": lambda a: sweep(),
     "whole_process": lambda a: whole_process(),

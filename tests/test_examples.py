@@ -154,3 +154,18 @@ def test_receiver_prediction(monkeypatch, tmp_path, capsys):
     assert overall == pytest.approx(66.8, abs=0.05)
     assert (tmp_path / "prediction" / "receiver.nc").is_file()
     run_example("receiver_prediction", monkeypatch, tmp_path, capsys)  # again: no error
+
+
+def test_slab_ends(monkeypatch, tmp_path, capsys):
+    """Two transitions, onto the slab and off it; the bearing force per metre at a slab end
+    is k2 = 25 MN/m^2 times its deflection (invariant, 1e-12); the largest slab end
+    deflection as measured with this code (1.8634 mm, 1e-4)."""
+    ns, out = run_example("slab_ends", monkeypatch, tmp_path, capsys)
+    rows = ns["result"].transitions()
+    assert [r["x"] for r in rows] == [40.0, 120.0]
+    for r in rows:
+        assert r["slab_end_bearing_force"] == pytest.approx(25e6 * r["slab_end_deflection"],
+                                                            rel=1e-12)  # fmt: skip
+    assert ns["worst"] == pytest.approx(1.8634167717851548e-3, rel=MEASURED)
+    assert f"largest slab end deflection = {ns['worst'] * 1e3:.3f} mm" in out
+    assert (tmp_path / "slab_ends.png").is_file()

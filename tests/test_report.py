@@ -13,7 +13,7 @@ from slabtrack.config.checks import PhysicsWarning
 from slabtrack.results.figure import missed_passes
 from slabtrack.validation.figure import plot_validation
 
-from .conftest import run_cli, small_config
+from .conftest import expect_physics_warnings, run_cli, small_config
 
 
 def _suptitle(fig) -> str:
@@ -96,7 +96,8 @@ def test_run_figure_without_cut_passes_does_not_warn():
 def test_moving_load_foundation_panel_shows_the_dynamic_part():
     """A constant 1 kN load: the panel shows force minus 1 kN, labelled so, on an axis
     of at least +-1 % of it (no offset label turning round-off into oscillation)."""
-    res = slabtrack.simulate(_hh_short())
+    with expect_physics_warnings("kink under each wheel"):  # moments are not checked here
+        res = slabtrack.simulate(_hh_short())
     fig = res.plot()
     ax = fig.axes[4]
     assert "static 1 kN" in ax.get_ylabel()

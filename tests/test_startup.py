@@ -122,7 +122,7 @@ def test_public_names_survive_their_submodule_imports():
         "from slabtrack.config import load_config\nload_config(preset='hussein-hunt-2006')\n"
         "assert callable(slabtrack.simulate) and simulate is slabtrack.simulate\n"
         "assert callable(slabtrack.isolation) and isolation is slabtrack.isolation\n"
-        "assert slabtrack.presets == ('paper', 'hussein-hunt-2006', 'bored-tunnel'), "
+        "assert slabtrack.presets == ('paper', 'hussein-hunt-2006', 'bored-tunnel', 'fst-ends'), "
         "slabtrack.presets\n"
         "assert type(sys.modules['slabtrack.simulate']).__name__ == 'module'\n"
     )

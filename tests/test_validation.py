@@ -119,7 +119,8 @@ def test_beam_on_winkler_foundation_steady_state_below_critical_speed():
         "vehicle.start_position": 10.0, "vehicle.end_position": 90.0,
         "solver.time_step": 0.25 / (20 * speed), "output.sensors": [80.0],
     })  # fmt: skip
-    m = slabtrack.simulate(cfg).metrics()
+    with expect_physics_warnings("kink under each wheel"):  # moments are not checked here
+        m = slabtrack.simulate(cfg).metrics()
     s = np.linspace(-3, 3, 6001)
     w, _ = analytic.winkler_beam_steady(
         cfg.rail.bending_stiffness, cfg.rail.mass, cfg.pads.stiffness, 6.3e3, speed, 1e5, s

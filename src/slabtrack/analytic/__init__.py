@@ -124,6 +124,7 @@ from slabtrack.analytic.stack import (
     stack_of,
     stack_receptance,
 )
+from slabtrack.analytic.transition import transition_deflection
 
 __all__ = [
     "QUANTITIES",
@@ -144,6 +145,7 @@ __all__ = [
     "stack_natural_frequencies",
     "stack_of",
     "stack_receptance",
+    "transition_deflection",
     "winkler_beam_receptance",
     "winkler_beam_static",
     "winkler_beam_steady",

@@ -63,7 +63,8 @@ ConfigArgument = Annotated[Path | None, typer.Argument(help="TOML configuration 
 
 PresetOption = Annotated[
     str | None,
-    typer.Option("--preset", "-p", help="paper (default), hussein-hunt-2006 or bored-tunnel."),
+    typer.Option("--preset", "-p",
+                 help="paper (default), hussein-hunt-2006, bored-tunnel or fst-ends."),
 ]
 
 

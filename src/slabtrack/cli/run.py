@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import signal
 import warnings
 from pathlib import Path
@@ -165,20 +166,47 @@ def _simulate_with_progress(simulate, cfg, quiet: bool):  # noqa: ANN001, ANN202
         return simulate(cfg, progress=progress)
 
 
+_SHORT = {"direct_fixation": "DF", "floating_slab": "FST"}
+
+
+def _print_transitions(rows: list) -> None:
+    """The transition figures of a route, one row per boundary (engineering units)."""
+    if not rows:
+        return
+    table = Table(title="transitions (F contact force, w rail deflection; near: within 10 m "
+                  "of the boundary, far: away from every boundary)")
+    columns = [("x [m]", "x", 1.0, "g"), ("F near/far", "contact_amplification", 1.0, ".3f"),
+               ("w near [mm]", "rail_deflection_near", 1e3, ".3f"),
+               ("w near/far", "rail_deflection_amplification", 1.0, ".3f"),
+               ("w step [mm]", "rail_deflection_step", 1e3, "+.3f"),
+               ("dw/dx [mm/m]", "rail_deflection_gradient", 1e3, ".3f"),
+               ("slab end [mm]", "slab_end_deflection", 1e3, ".3f"),
+               ("k2 w [kN/m]", "slab_end_bearing_force", 1e-3, ".1f")]  # fmt: skip
+    table.add_column("track")
+    for title, *_ in columns:
+        table.add_column(escape(title), justify="right")
+    for row in rows:
+        kinds = f"{_SHORT[row['before']]} → {_SHORT[row['after']]}"
+        table.add_row(kinds, *(f"{row[key] * scale:{spec}}" for _, key, scale, spec in columns))
+    console.out.print(table)
+
+
 def _print_summary(result) -> None:  # noqa: ANN001
     attrs = result.dataset.attrs
     table = Table(title="slabtrack summary (maxima over every time step)")
-    columns = [("sensor x [m]", "sensor_x", 1.0, "g"),
-               ("rail defl. [mm]", "max_rail_deflection", 1e3, ".4f"),
-               ("slab defl. [mm]", "max_slab_deflection", 1e3, ".4f"),
-               ("rail M [kN m]", "max_rail_moment", 1e-3, ".3f"),
-               ("slab M [kN m]", "max_slab_moment", 1e-3, ".3f")]  # fmt: skip
+    columns = [("sensor x\n[m]", "sensor_x", 1.0, "g"),
+               ("rail defl.\n[mm]", "max_rail_deflection", 1e3, ".4f"),
+               ("slab defl.\n[mm]", "max_slab_deflection", 1e3, ".4f"),
+               ("rail M\n[kN m]", "max_rail_moment", 1e-3, ".3f"),
+               ("rail M under\nwheels [kN m]", "max_rail_moment_under_wheel", 1e-3, ".3f"),
+               ("slab M\n[kN m]", "max_slab_moment", 1e-3, ".3f")]  # fmt: skip
     rows = result.summary()
     columns = [c for c in columns if rows and c[1] in rows[0]]  # no slab on direct fixation
     for title, *_ in columns:
         table.add_column(escape(title), justify="right")
     for row in rows:
-        table.add_row(*(f"{row[key] * scale:{spec}}" for _, key, scale, spec in columns))
+        table.add_row(*(f"{row[key] * scale:{spec}}" if math.isfinite(row[key]) else "–"
+                        for _, key, scale, spec in columns))  # fmt: skip
     console.out.print(table)
     m = result.metrics()
     if "max_contact_force" in m:
@@ -187,6 +215,7 @@ def _print_summary(result) -> None:  # noqa: ANN001
             f"max {m['max_contact_force'] * 1e-3:.3f} kN"
         )
     console.out.print(f"max foundation force: {m['max_foundation_force'] * 1e-3:.3f} kN")
+    _print_transitions(result.transitions())
     if "max_soil_force" in m:
         console.out.print(f"max force into the soil: {m['max_soil_force'] * 1e-3:.3f} kN")
     console.out.print(

@@ -55,6 +55,11 @@ BOUNCE_MARGIN = 2.0
 bounce frequency (and the element is longer than 0.2 of the rail's decay length)."""
 
 
+KINK_MISS_LIMIT = 0.5
+"""Warn when a sensor's sampled rail moment can miss the peak under a wheel by more than
+this [%] (:func:`kink_miss`)."""
+
+
 class PhysicsWarning(UserWarning):
     """A configuration that runs, but whose results need care."""
 
@@ -93,6 +98,34 @@ def _down(x: float) -> str:
 def rail_decay_length(cfg: SimulationConfig) -> float:
     """Decay length (4 EI1 / k1)^(1/4) [m] of the rail on its pads over a rigid slab."""
     return (4 * cfg.rail.bending_stiffness / cfg.pads.stiffness) ** 0.25
+
+
+def static_rail_moment(cfg: SimulationConfig) -> float:
+    """Rail moment [m, per N] under a static point load on the infinite track of ``cfg``:
+    the double beam (:func:`slabtrack.analytic.double_beam_static`) under a floating slab,
+    L/4 on direct fixation (:func:`rail_decay_length`); the smallest of a route's stretches
+    (the sharpest kink)."""
+    from slabtrack.analytic import double_beam_static
+    from slabtrack.analytic.beams import double_beam
+
+    parts = [cfg.section_config(i) for i in range(len(cfg.track.sections))] or [cfg]
+    return min(float(double_beam_static(double_beam(p), [0.0]).rail_moment[0])
+               if p.track.type == "floating_slab" else rail_decay_length(p) / 4
+               for p in parts)  # fmt: skip
+
+
+def kink_miss(cfg: SimulationConfig) -> float:
+    """How much [%] a sensor's largest sampled rail moment can fall short of the peak under a
+    wheel.  The moment has a kink under each load, the shear jumping by the load P, so
+    M(d) = M(0) - P d / 2 near it, M(0) = P :func:`static_rail_moment` (P L / 4 on a beam on
+    its pads, L the decay length); and a sensor can be up to half a step's travel,
+    d = v dt / 2, from the nearest position of a wheel at a step.
+
+    An upper bound at speed, where the kink softens (measured on the paper's Table 2 track,
+    0.5 m elements, a moving load half a step's travel off the sensor: 1.23 % at 120 m/s
+    and 2.06 % at 250 m/s, against 1.29 and 2.68 % from here)."""
+    d = 0.5 * cfg.vehicle.speed * cfg.solver.time_step
+    return 100.0 * d / (2.0 * static_rail_moment(cfg))
 
 
 def shortest_wavelength(cfg: SimulationConfig) -> float:
@@ -212,6 +245,15 @@ def physics_warnings(cfg: SimulationConfig) -> list[str]:
             )
     out += mesh_warnings(cfg)
     out += layer_warnings(cfg)
+    miss = kink_miss(cfg)
+    if miss > KINK_MISS_LIMIT:
+        out.append(
+            f"the sensors' rail moment is sampled every {1e3 * v * dt:.3g} mm of travel "
+            f"(vehicle.speed = {v:g} m/s, solver.time_step = {dt:g} s): its peak, a kink under "
+            f"each wheel, can be missed by up to {miss:.2g} %; max_rail_moment_under_wheel "
+            "(rail_moment_passing_range) holds the peak under the wheels, or use "
+            f"solver.time_step <= {_down(dt * KINK_MISS_LIMIT / miss)} s"
+        )
     if v > 0:
         rear = cfg.vehicle.start_position
         front_end = cfg.vehicle.start_position + cfg.vehicle.axle_spread + v * cfg.duration

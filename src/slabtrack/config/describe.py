@@ -78,7 +78,17 @@ def irregularity_text(cfg: Any) -> str:
 
 def track_text(cfg: Any) -> str:
     """The track of ``cfg``: type, slab thickness and panels, bearing stiffness k2, and the
-    invert (a beam invert with its EI3 and k3)."""
+    invert (a beam invert with its EI3 and k3); a route stretch by stretch."""
+    if cfg.track.sections:
+        parts = []
+        for i, sec in enumerate(cfg.track.sections):
+            text = _uniform_track_text(cfg.section_config(i)).split(" on a")[0]
+            parts.append(f"{sec.start:g}-{sec.end:g} m {text}")
+        return "route: " + "; ".join(parts)
+    return _uniform_track_text(cfg)
+
+
+def _uniform_track_text(cfg: Any) -> str:
     pads = f"k1 = {cfg.pads.stiffness / 1e6:g} MN/m²"
     if cfg.pads.layout == "discrete":
         pads += f" (pads every {cfg.pads.spacing:g} m)"

@@ -25,7 +25,7 @@ from slabtrack.config.simulation import (
 )
 from slabtrack.config.vehicle import forget_vehicle_data
 
-PRESETS = ("paper", "hussein-hunt-2006", "bored-tunnel")
+PRESETS = ("paper", "hussein-hunt-2006", "bored-tunnel", "fst-ends")
 """Names of the shipped presets (``src/slabtrack/config/presets/*.toml``)."""
 
 

@@ -56,6 +56,10 @@ def isolation_problems(cfg: SimulationConfig) -> list[tuple[str, Any, str]]:
     """Settings the isolation analysis cannot use (key, value, what is allowed)."""
     iso = cfg.isolation
     p: list[tuple[str, Any, str]] = []
+    if cfg.track.sections:
+        p.append(("track.sections", f"{len(cfg.track.sections)} stretches", "the isolation "
+                  "analysis compares two uniform tracks: give the floating slab without "
+                  "track.sections (a route runs with slabtrack run)"))  # fmt: skip
     for key in ("band_min", "band_max"):
         value = getattr(iso, key)
         try:

@@ -14,6 +14,7 @@ from pydantic import (
     BaseModel,
 )
 
+from slabtrack.config.base import ConfigError
 from slabtrack.config.irregularity import ROUGHNESS_NAMES
 from slabtrack.irregularity.kinds import GEOMETRY_KINDS
 
@@ -51,6 +52,8 @@ def _consistency_problems(cfg: Any) -> list[tuple[str, Any, str]]:
                 "the track length; \"continuous\" for a slab without joints",
             )
         )
+    if trk.sections:
+        p += _route_problems(cfg)
     for i, x in enumerate(cfg.output.sensors):
         if not 0 <= x <= trk.length:
             p.append((f"output.sensors[{i}]", x, f"must lie on the track, 0 .. {trk.length} m"))
@@ -199,6 +202,41 @@ MAX_STEPS = 10**9
 
 MAX_OUTPUT_BYTES = 4 * 2**30
 """Largest size of the stored time histories of one run."""
+
+
+def _route_problems(cfg: Any) -> list[tuple[str, Any, str]]:
+    """``track.sections``: in order from 0 to the track length without gaps, boundaries on
+    mesh nodes, each stretch's changed keys usable, moments by element equilibrium."""
+    trk = cfg.track
+    p: list[tuple[str, Any, str]] = []
+    le, length = trk.element_length, trk.length
+    at = 0.0
+    for i, sec in enumerate(trk.sections):
+        key = f"track.sections[{i}]"
+        if not math.isclose(sec.start, at, rel_tol=1e-9, abs_tol=1e-9 * length):
+            p.append((f"{key}.start", sec.start, f"must be where the stretch before ends, "
+                      f"{at:g} m (the stretches run from 0 to track.length in order)"))
+        if sec.end <= sec.start:
+            p.append((f"{key}.end", sec.end, f"must exceed its start, {sec.start:g} m"))
+        elif not _is_multiple(sec.end, le):
+            p.append((f"{key}.end", sec.end, f"must fall on a mesh node: a multiple of "
+                      f"track.element_length = {le:g} m (e.g. "
+                      f"{round(sec.end / le) * le:g} m)"))  # fmt: skip
+        at = sec.end
+    if trk.sections and not math.isclose(at, length, rel_tol=1e-9):
+        p.append((f"track.sections[{len(trk.sections) - 1}].end", at,
+                  f"must be the track length, {length:g} m (the stretches cover the track)"))
+    if cfg.output.moment_recovery == "curvature" and trk.sections:
+        p.append(("output.moment_recovery", "curvature", "a route takes its moments from "
+                  "element equilibrium: use \"equilibrium\""))  # fmt: skip
+    if p:
+        return p
+    for i in range(len(trk.sections)):
+        try:
+            cfg.section_config(i)
+        except ConfigError as exc:
+            p += exc.problems
+    return p
 
 
 def _consist_problems(veh: Any) -> list[tuple[str, Any, str]]:

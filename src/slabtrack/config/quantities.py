@@ -78,13 +78,22 @@ Angle = _quantity("rad")
 def field_unit(model: type[BaseModel], key: str) -> Unit | None:
     """The :class:`Unit` of the field ``key`` (dotted, ``"bearings.stiffness"``) of
     ``model``, None for a field without a unit (a count, a name) or an unknown key."""
+    import re
+    import typing
+
+    parts = key.split(".")
+    for i, part in enumerate(parts):  # a route's stretch changes the sections' own keys
+        if re.fullmatch(r"sections\[\d+\]", part) and len(parts) - i == 3:
+            return field_unit(model, ".".join(parts[i + 1:]))
     node: Any = model
-    *sections, name = key.split(".")
+    *sections, name = [re.sub(r"\[\d+\]$", "", p) for p in parts]
     for section in sections:
         field = getattr(node, "model_fields", {}).get(section)
         if field is None:
             return None
         node = field.annotation
+        if typing.get_origin(node) is list:  # an entry of a list of sections
+            node = typing.get_args(node)[0]
     field = getattr(node, "model_fields", {}).get(name)
     if field is None:
         return None

@@ -11,6 +11,7 @@ from __future__ import annotations
 import difflib
 import hashlib
 import json
+import re
 from pathlib import Path
 from typing import Any
 
@@ -60,6 +61,28 @@ class SimulationConfig(_Section):
         if problems:
             raise _Problems(problems)
         return self
+
+    def section_config(self, index: int) -> SimulationConfig:
+        """The uniform track of stretch ``index`` of ``track.sections``: this configuration
+        with the stretch's type and changed keys, and no sections.
+
+        Raises
+        ------
+        ConfigError
+            A changed key that cannot be used, named ``track.sections[i].<key>``.
+        """
+        section = self.track.sections[index]
+        data = self.model_dump()
+        data["track"]["sections"] = []
+        data["track"]["type"] = section.type
+        try:
+            for key, value in section.changes.items():
+                _set_dotted(data, key, value)
+            return validate(data)
+        except ConfigError as exc:
+            raise ConfigError([(f"track.sections[{index}].{k}" if k.split(".")[0] in
+                                ("pads", "slab", "bearings") else k, v, m)
+                               for k, v, m in exc.problems]) from None  # fmt: skip
 
     # ---- derived values -------------------------------------------------
     @property
@@ -152,10 +175,29 @@ def apply_updates(data: dict, updates: dict[str, Any]) -> dict:
     return data
 
 
+_INDEXED = re.compile(r"^(?P<name>\w+)\[(?P<index>\d+)\]$")
+
+
 def _set_dotted(data: dict, key: str, value: Any) -> None:
+    """Set dotted ``key`` in nested ``data``: sections by name, list entries by index
+    (``vehicle.consist[1].axle_load``); in a ``track.sections`` entry the keys of the
+    sections it changes stay dotted (``track.sections[1].bearings.stiffness``)."""
     parts = key.split(".")
     node = data
-    for part in parts[:-1]:
+    for i, part in enumerate(parts[:-1]):
+        match = _INDEXED.match(part)
+        if match:
+            entries = node.get(match["name"])
+            index = int(match["index"])
+            if not isinstance(entries, list) or index >= len(entries):
+                count = len(entries) if isinstance(entries, list) else 0
+                raise ConfigError([(key, value, f"{match['name']!r} has {count} entries "
+                                    f"(from 0); there is no entry {index}")])  # fmt: skip
+            node = entries[index]
+            if match["name"] == "sections" and parts[i + 1] in ("pads", "slab", "bearings"):
+                node.setdefault("changes", {})[".".join(parts[i + 1:])] = value
+                return
+            continue
         child = node.setdefault(part, {})
         if not isinstance(child, dict):
             raise ConfigError([(key, value, f"{part!r} is a value, not a section")])
@@ -174,17 +216,25 @@ def _known_keys(model: type[BaseModel], loc: tuple) -> list[str]:
     return list(model.model_fields)
 
 
+def _dotted_key(loc: tuple) -> str:
+    """A pydantic location as the dotted key the user wrote: ``vehicle.consist[1].count``,
+    ``output.sensors[0]``."""
+    out = ""
+    for part in loc:
+        out += f"[{part}]" if isinstance(part, int) else (f".{part}" if out else str(part))
+    return out
+
+
 def _convert_errors(exc: ValidationError) -> ConfigError:
     problems: list[tuple[str, Any, str]] = []
     for err in exc.errors():
         loc = tuple(err["loc"])
         ctx_error = err.get("ctx", {}).get("error")
         if isinstance(ctx_error, _Problems):  # keys relative to the section that raised
-            prefix = "".join(f"{part}." for part in loc)
+            prefix = _dotted_key(loc) + "." if loc else ""
             problems.extend((prefix + key, value, msg) for key, value, msg in ctx_error.problems)
             continue
-        key = ".".join(str(p) for p in loc if not isinstance(p, int))
-        key += "".join(f"[{p}]" for p in loc if isinstance(p, int))
+        key = _dotted_key(loc)
         message = err["msg"].removeprefix("Value error, ")
         if err["type"] == "extra_forbidden":
             known = _known_keys(SimulationConfig, loc)
@@ -230,5 +280,10 @@ def dump_toml(cfg: SimulationConfig) -> str:
             lines.append(f"{name} = {_toml_value(value)}  # {field.description}")
         for key, field, item in tables:
             lines += ["", f"[[{key}]]", f"# {field.description}"]
-            lines += [f"{n} = {_toml_value(getattr(item, n))}" for n in type(item).model_fields]
+            for n in type(item).model_fields:
+                value = getattr(item, n)
+                if isinstance(value, dict):  # dotted keys of the table ("bearings.stiffness")
+                    lines += [f"{_toml_value(k)} = {_toml_value(v)}" for k, v in value.items()]
+                else:
+                    lines.append(f"{n} = {_toml_value(value)}")
     return "\n".join(lines) + "\n"

@@ -3,13 +3,14 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import (
     Field,
+    model_validator,
 )
 
-from slabtrack.config.base import _Section
+from slabtrack.config.base import _Problems, _Section
 from slabtrack.config.quantities import (
     BendingStiffness,
     LayerDamping,
@@ -27,6 +28,45 @@ Layout = Literal["continuous", "discrete"]
 TrackType = Literal["floating_slab", "direct_fixation"]
 
 
+SECTION_PARTS = ("pads", "slab", "bearings")
+"""The configuration sections a ``[[track.sections]]`` entry may change."""
+
+
+class TrackSection(_Section):
+    """One stretch of a route (``[[track.sections]]``): where it lies, its type, and the keys
+    of ``[pads]``, ``[slab]``, ``[bearings]`` that differ there (quoted dotted keys,
+    ``"bearings.stiffness" = "25 MN/m^2"``; the rest as in those sections)."""
+
+    start: Length = Field(ge=0, description="where the stretch starts [m]")
+    end: Length = Field(gt=0, description="where the stretch ends [m]")
+    type: TrackType = Field("floating_slab", description="floating_slab or direct_fixation")
+    changes: dict[str, Any] = Field(
+        {}, description="the [pads], [slab], [bearings] keys that differ here, dotted: "
+        "{\"bearings.stiffness\" = \"25 MN/m^2\"} (written as quoted keys of the table)",
+    )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _dotted_keys(cls, data: Any) -> Any:
+        """Quoted dotted keys of the table go into ``changes``; only the sections of
+        :data:`SECTION_PARTS` may change."""
+        if not isinstance(data, dict):
+            return data
+        dotted = {k: v for k, v in data.items() if isinstance(k, str) and "." in k}
+        if dotted:
+            data = {k: v for k, v in data.items() if k not in dotted}
+            data["changes"] = {**(data.get("changes") or {}), **dotted}
+        changes = data.get("changes")
+        if isinstance(changes, dict):
+            bad = [k for k in changes if str(k).split(".")[0] not in SECTION_PARTS
+                   or str(k).count(".") != 1]  # fmt: skip
+            if bad:
+                raise _Problems([(bad[0], changes[bad[0]], "a stretch may change keys of "
+                                  "[pads], [slab] and [bearings] only, as "
+                                  "\"section.key\"")])  # fmt: skip
+        return data
+
+
 class TrackConfig(_Section):
     """Geometry and mesh of the finite track."""
 
@@ -41,6 +81,12 @@ class TrackConfig(_Section):
     ends: Literal["free", "pinned", "clamped"] = Field(
         "free", description="end conditions of rail, slab and invert beam: free, pinned or "
         "clamped"
+    )
+    sections: list[TrackSection] = Field(
+        [], description="a route of stretches from 0 to the track length, in order "
+        "([[track.sections]]: start, end, type and the [pads], [slab], [bearings] keys that "
+        "differ; a slab ends free at its stretch's ends); empty: one uniform track of "
+        "track.type",
     )
 
     @property

@@ -121,9 +121,10 @@ def isolation_metrics(cfg: SimulationConfig) -> dict[str, float]:
 
 
 def has_isolation_metrics(cfg: SimulationConfig) -> bool:
-    """Whether a study case of ``cfg`` gets isolation metrics: a floating slab, wheels at a
-    speed, a spectrum to drive the frequency-domain model."""
-    return (cfg.track.type == "floating_slab" and cfg.vehicle.model != "moving_load"
+    """Whether a study case of ``cfg`` gets isolation metrics: a uniform floating slab,
+    wheels at a speed, a spectrum to drive the frequency-domain model."""
+    return (cfg.track.type == "floating_slab" and not cfg.track.sections
+            and cfg.vehicle.model != "moving_load"
             and cfg.vehicle.speed > 0 and cfg.irregularity.type in SPECTRUM_KINDS)  # fmt: skip
 
 

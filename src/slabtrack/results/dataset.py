@@ -62,6 +62,40 @@ def _moment_histories(raw: RawRun) -> dict[str, xr.Variable]:
     return out
 
 
+def _under_points(raw: RawRun, dim: str) -> dict[str, xr.Variable]:
+    """Rail deflection and rail moment under each wheel (``dim`` "wheel") or moving load
+    ("load"): sampled histories and every-step extremes."""
+    out = {}
+    for q, (name, units, what) in enumerate((
+        ("rail_deflection", "m", "rail deflection (positive down)"),
+        ("rail_moment", "N m", "rail bending moment (sagging +), from element equilibrium"),
+    )):  # fmt: skip
+        key, where = f"{name}_under_{dim}", f"{what} under each {dim}"
+        out[key] = labelled(("time", dim), raw.under[:, q], units, where)
+        out[f"{key}_range"] = labelled(("bound", dim), raw.under_extremes[:, q], units,
+                                       _range_name(where))  # fmt: skip
+    return out
+
+
+def _passing(raw: RawRun, what: str) -> dict[str, xr.Variable]:
+    """Extremes of the rail deflection and moment under the wheels (or moving loads) while
+    one passes each sensor: the peaks a rail-stress check uses, which a sensor's own
+    samples can miss."""
+    from slabtrack.solver.setup import passing_window
+
+    near = f"under the {what} passing the sensor (within {passing_window(raw.config):.3g} m; "
+    near += "NaN where none passed)"
+    passing = np.where(np.isfinite(raw.passing), raw.passing, np.nan)
+    return {
+        f"{name}_passing_range": labelled(("bound", "sensor"), passing[:, q], units,
+                                          _range_name(f"{what_q} {near}"))
+        for q, (name, units, what_q) in enumerate((
+            ("rail_deflection", "m", "rail deflection (positive down)"),
+            ("rail_moment", "N m", "rail bending moment (sagging +, element equilibrium)"),
+        ))
+    }  # fmt: skip
+
+
 def _onto_invert(track) -> str:  # noqa: ANN001
     """The long name of the force onto the invert, where it is not the bearings' on the
     rigid foundation (empty then)."""
@@ -69,6 +103,29 @@ def _onto_invert(track) -> str:  # noqa: ANN001
     if track.has_invert:
         return f"total force of the {layer} onto the invert beam"
     return "" if track.has_slab else "total force of the rail pads on the rigid invert"
+
+
+def slab_at(track, x: np.ndarray) -> np.ndarray:  # noqa: ANN001
+    """Whether there is a slab at each position: an element with a slab holds it, or, on a
+    node, one of the two elements meeting there does (a slab's end)."""
+    le, n_el, has = track.element_length, track.n_elements, track.element_has_slab
+    q = np.asarray(x, dtype=float) / le
+    right = np.clip(np.floor(q + 1e-9).astype(int), 0, n_el - 1)
+    left = np.clip(np.ceil(q - 1e-9).astype(int) - 1, 0, n_el - 1)
+    return has[right] | has[left]
+
+
+def _mask_slab(data: dict, at_sensor: np.ndarray, at_node: np.ndarray) -> None:
+    """NaN in every slab variable where there is no slab (sensor or x)."""
+    for name, var in list(data.items()):
+        if not name.startswith("slab_"):
+            continue
+        where = at_sensor if "sensor" in var.dims else at_node
+        axis = var.dims.index("sensor" if "sensor" in var.dims else "x")
+        shape = [1] * var.ndim
+        shape[axis] = -1
+        values = np.where(where.reshape(shape), var.values, np.nan)
+        data[name] = xr.Variable(var.dims, values, var.attrs)
 
 
 def build_dataset(raw: RawRun) -> xr.Dataset:
@@ -88,6 +145,8 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
                 f"{beam} vertical {name} (positive down)",
             )  # fmt: skip
     data.update(_moment_histories(raw))
+    if len(raw.wheel_x0) or len(raw.load_x0):
+        data.update(_passing(raw, "wheels" if len(raw.wheel_x0) else "moving loads"))
     data["foundation_force"] = labelled(
         ("time",), raw.foundation, "N", "total force of the bearings on the foundation (down +)"
     )
@@ -143,6 +202,7 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
             "m",
             "wheelset position along the track",
         )
+        data.update(_under_points(raw, "wheel"))
         shape = (len(raw.time), raw.vehicle.count, raw.vehicle.dofs_per_vehicle)
         data["vehicle_displacement"] = labelled(
             ("time", "vehicle", "vehicle_dof"), raw.vehicle_state.reshape(shape),
@@ -162,8 +222,11 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
             "m",
             "moving load position along the track",
         )
+        data.update(_under_points(raw, "load"))
     if not track.has_slab:  # direct fixation: no slab, the pads stand on the invert
         data = {k: v for k, v in data.items() if not k.startswith("slab_")}
+    elif track.is_route:  # no slab on the direct-fixation stretches: NaN there
+        _mask_slab(data, slab_at(track, sensors), slab_at(track, track.node_x))
     onto = _onto_invert(track)
     if onto:
         data["foundation_force"].attrs["long_name"] = f"{onto} (down +)"
@@ -175,7 +238,7 @@ def build_dataset(raw: RawRun) -> xr.Dataset:
                                             _range_name(into))  # fmt: skip
     attrs = {
         "title": "slabtrack coupled vehicle - floating slab track simulation",
-        "track_type": cfg.track.type,
+        "track_type": "route" if track.is_route else cfg.track.type,
         "slabtrack_version": __version__,
         "config_toml": cfg.to_toml(absolute_paths=True),
         "config_digest": cfg.digest(),

@@ -104,8 +104,11 @@ def plot_result(  # noqa: ANN201
 
     plt = _pyplot()
     ds = result.dataset
+    route = result.config.track.sections
     if axes is None:
-        fig, axes = plt.subplots(5, 1, figsize=(8, 11.5), sharex=True, constrained_layout=True)
+        rows = 6 if route else 5
+        fig, axes = plt.subplots(rows, 1, figsize=(8, 2.3 * rows), sharex=True,
+                                 constrained_layout=True)  # fmt: skip
     else:
         fig = axes[0].figure
     if "wheel_position" in ds:
@@ -173,12 +176,39 @@ def plot_result(  # noqa: ANN201
     else:
         _plot_foundation_force(ax, ds, result.config, xaxis)
     ax.grid(alpha=0.3)
+    if route and len(axes) > 5:
+        _plot_route(axes, ds, result.config)
+        ax = axes[5]
+        xlabel = f"{xlabel}; position along the track (envelopes) [m]"
     ax.set_xlabel(xlabel)
     source = source or ds.attrs.get("config_source") or config_source(result.config)
     fig.suptitle(_wrap(case_line(result.config, source)), fontsize="medium")
     if path is not None:
         fig.savefig(path, dpi=110)
     return fig
+
+
+def _plot_route(axes: Any, ds: Any, cfg: Any) -> None:
+    """The envelopes along the route in the last panel; the floating-slab stretches shaded
+    in every panel (the positions along the track are the wheel positions' scale)."""
+    from slabtrack.track.model import route
+
+    ax = axes[5]
+    x = ds.x.values
+    ax.plot(x, ds.rail_deflection_max.values * 1e3, color="C0", lw=1.2,
+            label="rail deflection, max over time")  # fmt: skip
+    if "slab_deflection_max" in ds:
+        ax.plot(x, ds.slab_deflection_max.values * 1e3, color="C1", lw=1.2,
+                label="slab deflection, max over time")  # fmt: skip
+    ax.invert_yaxis()
+    ax.set_ylabel("envelope along\nthe track [mm]")
+    le = cfg.track.element_length
+    for k, stretch in enumerate(s for s in route(cfg) if s.has_slab):
+        for panel in axes:
+            panel.axvspan(stretch.first * le, stretch.stop * le, color="C1", alpha=0.08, lw=0,
+                          label="floating slab" if (panel is ax and k == 0) else None)
+    ax.legend(fontsize="small")
+    ax.grid(alpha=0.3)
 
 
 def _track_peak(ds: Any, name: str, scale: float) -> float:

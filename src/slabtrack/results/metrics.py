@@ -66,6 +66,9 @@ _DEFLECTION, _MOMENT, _FORCE = ("m", "mm", 1e3), ("N m", "kN m", 1e-3), ("N", "k
 RUN: tuple[Metric, ...] = (
     _run("max_rail_deflection", "rail_deflection_range", "max", *_DEFLECTION),
     _run("max_rail_moment", "rail_moment_range", "max", *_MOMENT),
+    _run("max_rail_deflection_under_wheel", "rail_deflection_passing_range", "max",
+         *_DEFLECTION),
+    _run("max_rail_moment_under_wheel", "rail_moment_passing_range", "max", *_MOMENT),
     _run("min_rail_moment", "rail_moment_range", "min", *_MOMENT),
     _run("max_slab_deflection", "slab_deflection_range", "max", *_DEFLECTION),
     _run("max_slab_moment", "slab_moment_range", "max", *_MOMENT),
@@ -96,6 +99,24 @@ RECEIVER: tuple[Metric, ...] = (
 criteria (positive: met), of a case with a ``[receiver]``."""
 
 
+TRANSITION: tuple[Metric, ...] = (
+    Metric("transition_contact_amplification",
+           "largest contact force near a transition over the largest away from it", "1", ""),
+    Metric("transition_rail_deflection_amplification",
+           "largest rail deflection near a transition over the largest away from it", "1",
+           ""),
+    Metric("transition_rail_deflection_step",
+           "rail deflection step across a transition", "m", "mm", 1e3),
+    Metric("transition_rail_deflection_gradient",
+           "largest rail deflection gradient near a transition", "1", "mm/m", 1e3),
+    Metric("slab_end_deflection", "largest slab end deflection", "m", "mm", 1e3),
+    Metric("slab_end_bearing_force", "bearing force per metre at a slab end", "N/m",
+           "kN/m", 1e-3),
+)
+"""The worst of every transition of a route (``track.sections``;
+:mod:`slabtrack.results.transitions`)."""
+
+
 def band_metric(label: float) -> str:
     """Name of the metric of the band IL with nominal centre ``label`` [Hz]."""
     return f"insertion_loss_{label:g}Hz"
@@ -109,8 +130,8 @@ BANDS: tuple[Metric, ...] = tuple(
 COLUMNS: tuple[Metric, ...] = (Metric("wall_time", "wall time", "s", "s"),)
 """Other numeric columns of a study table."""
 
-REGISTRY = MappingProxyType({m.name: m for m in (*RUN, *ISOLATION, *RECEIVER, *BANDS,
-                                                  *COLUMNS)})  # fmt: skip
+REGISTRY = MappingProxyType({m.name: m for m in (*RUN, *ISOLATION, *RECEIVER, *TRANSITION,
+                                                  *BANDS, *COLUMNS)})  # fmt: skip
 """Every metric by name."""
 
 METRICS: tuple[str, ...] = (
@@ -131,8 +152,16 @@ BAND_METRICS: tuple[str, ...] = tuple(m.name for m in BANDS)
 RECEIVER_METRICS: tuple[str, ...] = tuple(m.name for m in RECEIVER)
 """What a study collects too when its base configuration has a ``[receiver]``."""
 
+ISOLATION_METRICS: tuple[str, ...] = tuple(m.name for m in ISOLATION)
+"""The frequency-domain isolation figures of a uniform floating slab."""
+
+TRANSITION_METRICS: tuple[str, ...] = tuple(m.name for m in TRANSITION)
+"""What a study collects too when its base configuration is a route."""
+
 RECORD_METRICS: tuple[str, ...] = (*METRICS, "min_rail_moment", "min_slab_moment",
-                                   "max_soil_force", *RECEIVER_METRICS, *BAND_METRICS)  # fmt: skip
+                                   "max_soil_force", "max_rail_deflection_under_wheel",
+                                   "max_rail_moment_under_wheel", *RECEIVER_METRICS,
+                                   *TRANSITION_METRICS, *BAND_METRICS)  # fmt: skip
 """Every metric a case record may hold; a record with another name is rejected on resume."""
 
 _ENGINEERING = {

@@ -60,7 +60,20 @@ class Result(Outcome):
                 out[metric.name] = float(values[sensor])
             else:  # per wheel, or one total
                 out[metric.name] = float(values.max() if metric.bound == "max" else values.min())
+        if self.config.track.sections:
+            from slabtrack.results.transitions import worst
+
+            out.update(worst(self.transitions()))
         return out
+
+    def transitions(self) -> list[dict[str, Any]]:
+        """At each boundary of a route (``track.sections``): the contact force and rail
+        deflection near it against away from it, the deflection step and gradient, the
+        slab end's deflection and bearing force (:mod:`slabtrack.results.transitions`;
+        SI units).  Empty for a uniform track."""
+        from slabtrack.results.transitions import transition_figures
+
+        return transition_figures(self.dataset, self.config)
 
     def summary(self) -> list[dict[str, Any]]:
         """One row per sensor: the extremes an engineer looks at first (SI units)."""

@@ -73,6 +73,9 @@ class RawRun:
     moments: np.ndarray  # (samples, 4, sensors): rail M, slab M, rail V, slab V (equilibrium)
     moment_extremes: np.ndarray  # (2, 4, sensors): every-step max, min of the above
     moment_envelope: np.ndarray  # (4, nodes): rail M max/min, slab M max/min (equilibrium)
+    under: np.ndarray  # (samples, 2, wheels + loads): rail w, rail M under each
+    under_extremes: np.ndarray  # (2, 2, wheels + loads): every-step max, min of the above
+    passing: np.ndarray  # (2, 2, sensors): the same under any wheel or load passing a sensor
     probe_extremes: np.ndarray  # (2, probes)
     force_extremes: np.ndarray
     foundation_extremes: np.ndarray
@@ -226,6 +229,9 @@ class Simulation:
             moments=rec.moments.moments[:kept],
             moment_extremes=rec.moments.extremes,
             moment_envelope=rec.moments.envelope,
+            under=rec.moments.under[:kept],
+            under_extremes=rec.moments.under_extremes,
+            passing=rec.moments.passing,
             probe_extremes=rec.probe_extremes,
             force_extremes=rec.force_extremes,
             foundation_extremes=rec.foundation_extremes,

@@ -45,6 +45,18 @@ class NodeRecovery(NamedTuple):
     """K1[1], K2[1], S[1] (4 each), k1, c1, m1, k2, c2, m2."""
 
 
+class MovingPoints(NamedTuple):
+    """The rail moment anywhere, for the wheels and moving loads
+    (:class:`slabtrack.track.recovery.MovingPointOperators`, the distinct weight sets,
+    constrained DOFs at slot n)."""
+
+    dofs: np.ndarray
+    table: np.ndarray
+    which: np.ndarray
+    support_a: np.ndarray
+    support_g: np.ndarray
+
+
 class MomentRecorder(NamedTuple):
     """Moments and shears from element equilibrium: operators, outputs, work arrays."""
 
@@ -68,6 +80,20 @@ class MomentRecorder(NamedTuple):
     """Work: current values of the point loads on the rail."""
     shape: np.ndarray
     """Work: shape function values, (4,)."""
+    moving: MovingPoints
+    """The operators under the wheels and moving loads."""
+    under: np.ndarray
+    """Stored samples of rail deflection and rail moment under each wheel, then each moving
+    load, (samples, 2, points); NaN where a moving load is off the track."""
+    under_extremes: np.ndarray
+    """Every-step max and min of the same, (2, 2, points)."""
+    sensor_x: np.ndarray
+    """The sensor positions [m]."""
+    window: float
+    """Half-width [m] of the stretch around a sensor where a wheel counts as passing it."""
+    passing: np.ndarray
+    """Every-step max and min of the rail deflection and moment under any wheel or load
+    passing each sensor (within ``window``), (2, 2, sensors)."""
 
 
 class Recorder(NamedTuple):
@@ -276,11 +302,82 @@ def _update_equilibrium_envelopes(u, v, a, deflection_idx, nodes, lx, lp, n_load
         env[3, j] = min(env[3, j], w2)
 
 
+@njit(cache=True, inline="always", fastmath={"reassoc", "contract"})
+def _under_point(u, v, a, ops, x, lx, lp, n_loads, length, shape):  # noqa: ANN001, ANN202
+    """Rail deflection and rail moment (element equilibrium, the loads in the element
+    subtracted) at ``x`` (:class:`MovingPoints`)."""
+    dofs, table = ops.dofs, ops.table
+    n_el = dofs.shape[0]
+    e = element_at(x, length, n_el)
+    s = x - e * length
+    hermite_into(s / length, length, shape)
+    w = 0.0
+    for q in range(4):
+        w += shape[q] * u[dofs[e, q]]
+    t = ops.which[e]
+    s2 = s * s
+    s4 = s2 * s2
+    s5 = s4 * s
+    l2 = length * length
+    l3 = l2 * length
+    c2 = 0.5 * s2 - 0.25 * s4 / l2 + 0.1 * s5 / l3  # moving_terms, recovery.py
+    c3 = s2 * s / 6.0 - s4 / (6.0 * length) + 0.05 * s5 / l2
+    c4 = 0.25 * s4 / l2 - 0.1 * s5 / l3
+    c5 = -s4 / (12.0 * length) + 0.05 * s5 / l2
+    m = 0.0
+    for d in range(dofs.shape[1]):
+        i = dofs[e, d]
+        ui, vi, ai = u[i], v[i], a[i]
+        for kind in range(3):
+            xk = ui if kind == 0 else (vi if kind == 1 else ai)
+            wgt = (table[t, 0, kind, d] + s * table[t, 1, kind, d] + c2 * table[t, 2, kind, d]
+                   + c3 * table[t, 3, kind, d] + c4 * table[t, 4, kind, d]
+                   + c5 * table[t, 5, kind, d])  # fmt: skip
+            for j in range(ops.support_a.shape[1]):
+                arm = s - ops.support_a[t, j]
+                if arm >= 0.0:
+                    wgt += arm * ops.support_g[t, j, kind, d]
+            m += wgt * xk
+    for k in range(n_loads):
+        if element_at(lx[k], length, n_el) == e:
+            dm, _ = _load_influence(s, lx[k] - e * length, length, shape)
+            m -= lp[k] * dm
+    return w, m
+
+
+@njit(cache=True, fastmath={"reassoc", "contract"})
+def _record_under(u, v, a, t, motion, rec, lx, lp, n_loads, length, sample, sampled):  # noqa: ANN001, ANN202
+    """Rail deflection and moment under each wheel and each moving load on the track, and
+    their extremes while one passes a sensor."""
+    ext, out, near, sx = rec.under_extremes, rec.under, rec.passing, rec.sensor_x
+    nw = motion.wheel_x0.shape[0]
+    for k in range(nw + motion.load_x0.shape[0]):
+        x0 = motion.wheel_x0[k] if k < nw else motion.load_x0[k - nw]
+        x = x0 + motion.speed * t
+        if k >= nw and not 0.0 <= x <= motion.track_length:
+            continue  # a moving load off the track: NaN samples
+        w, m = _under_point(u, v, a, rec.moving, x, lx, lp, n_loads, length, rec.shape)
+        ext[0, 0, k] = max(ext[0, 0, k], w)
+        ext[1, 0, k] = min(ext[1, 0, k], w)
+        ext[0, 1, k] = max(ext[0, 1, k], m)
+        ext[1, 1, k] = min(ext[1, 1, k], m)
+        if sampled:
+            out[sample, 0, k] = w
+            out[sample, 1, k] = m
+        for p in range(sx.shape[0]):
+            if abs(x - sx[p]) <= rec.window:
+                near[0, 0, p] = max(near[0, 0, p], w)
+                near[1, 0, p] = min(near[1, 0, p], w)
+                near[0, 1, p] = max(near[0, 1, p], m)
+                near[1, 1, p] = min(near[1, 1, p], m)
+
+
 @njit(cache=True, fastmath={"reassoc", "contract"})
 def record_moments(state, force, t, length, motion, recorder, sample, sampled):  # noqa: ANN001, ANN201
-    """Moments and shears from element equilibrium at the sensors (extremes every step,
-    stored when ``sampled``) and, when ``recorder.moments.equilibrium``, the envelopes
-    along the track; ``length`` is the element length."""
+    """Moments and shears from element equilibrium at the sensors and the rail deflection
+    and moment under every wheel and moving load (extremes every step, stored when
+    ``sampled``) and, when ``recorder.moments.equilibrium``, the envelopes along the
+    track; ``length`` is the element length."""
     u, v, a = state.u, state.v, state.a
     rec = recorder.moments
     lx, lp, shape, values = rec.load_x, rec.load_p, rec.shape, rec.values
@@ -295,6 +392,7 @@ def record_moments(state, force, t, length, motion, recorder, sample, sampled): 
             ext_moment[1, q, p] = min(ext_moment[1, q, p], x)
             if sampled:
                 out_moment[sample, q, p] = x
+    _record_under(u, v, a, t, motion, rec, lx, lp, n_loads, length, sample, sampled)
     if rec.equilibrium:
         _update_equilibrium_envelopes(u, v, a, recorder.deflection_idx, rec.nodes, lx, lp,
                                       n_loads, length, recorder.envelope, rec.envelope,

@@ -13,10 +13,20 @@ import numpy as np
 from slabtrack.config.simulation import SimulationConfig
 from slabtrack.solver.banded import full_band
 from slabtrack.solver.kernel import Track, Vehicle
-from slabtrack.solver.recording import MomentRecorder, NodeRecovery, Recorder, RecoveryPoints
+from slabtrack.solver.recording import (
+    MomentRecorder,
+    MovingPoints,
+    NodeRecovery,
+    Recorder,
+    RecoveryPoints,
+)
 from slabtrack.track import TrackModel
 from slabtrack.track.elements import beam_stiffness, layer_matrix
-from slabtrack.track.recovery import element_matrices, recovery_operators
+from slabtrack.track.recovery import (
+    element_matrices,
+    moving_point_operators,
+    recovery_operators,
+)
 from slabtrack.vehicle import VehicleModel
 
 
@@ -76,6 +86,30 @@ def _distinct_rows(weights: np.ndarray, digits: int = 13) -> tuple[np.ndarray, n
     return np.ascontiguousarray(weights[first]), which.astype(np.int64).ravel()
 
 
+def _moving_points(cfg: SimulationConfig, track: TrackModel, elements) -> MovingPoints:  # noqa: ANN001
+    """The rail moment operators of every element for the wheels and moving loads, the
+    distinct weight sets only (a regular mesh has a handful)."""
+    ops = moving_point_operators(cfg, track, elements)
+    n_el, width = ops.dofs.shape
+    scale = np.abs(ops.table).reshape(n_el, -1).max(axis=1)
+    arms = np.where(np.isinf(ops.support_a), -1.0, ops.support_a) * scale[:, None]
+    key = np.concatenate([ops.table.reshape(n_el, -1), ops.support_g.reshape(n_el, -1),
+                          arms], axis=1)  # fmt: skip
+    _, which = _distinct_rows(key)
+    first = np.zeros(which.max() + 1, dtype=np.int64)
+    first[which[::-1]] = np.arange(n_el)[::-1]  # the first element of each set
+    return MovingPoints(np.where(ops.dofs < 0, track.n_dofs, ops.dofs),
+                        np.ascontiguousarray(ops.table[first]), which,
+                        np.ascontiguousarray(ops.support_a[first]),
+                        np.ascontiguousarray(ops.support_g[first]))  # fmt: skip
+
+
+def passing_window(cfg: SimulationConfig) -> float:
+    """Half-width [m] of the stretch around a sensor in which a wheel counts as passing it:
+    half an element, and at least one step of travel (so that every wheel is seen)."""
+    return max(0.5 * cfg.track.element_length, cfg.vehicle.speed * cfg.solver.time_step)
+
+
 def initial_positions(cfg: SimulationConfig, vehicle: VehicleModel | None):  # noqa: ANN202
     """Wheelset and load positions at t = 0, rearmost at ``vehicle.start_position``."""
     rear = cfg.vehicle.start_position
@@ -100,7 +134,8 @@ def moment_recorder(cfg: SimulationConfig, track: TrackModel, n_samples: int, n_
     """The equilibrium moment and shear recovery (see
     :func:`slabtrack.solver.recording.record_moments`): operators at the sensors and
     the nodes, constrained DOFs pointing at the spare slot ``n_dofs``, and their output
-    arrays (``moments``, ``extremes``, ``envelope``) allocated for ``n_samples``."""
+    arrays (``moments``, ``extremes``, ``envelope``) allocated for ``n_samples``; and the
+    operators under the ``n_loads`` wheels and moving loads with theirs (``under``)."""
     n = track.n_dofs
     elements = element_matrices(cfg, track)
     sensors = recovery_operators(cfg, track, cfg.sensors, elements)
@@ -132,7 +167,11 @@ def moment_recorder(cfg: SimulationConfig, track: TrackModel, n_samples: int, n_
         envelope=np.tile(bounds, (2, track.n_elements + 1)),
         values=np.zeros((ns, 4)), corrections=np.zeros(track.n_elements + 1),
         load_x=np.zeros(max(n_loads, 1)), load_p=np.zeros(max(n_loads, 1)),
-        shape=np.zeros(4),
+        shape=np.zeros(4), moving=_moving_points(cfg, track, elements),
+        under=np.full((n_samples, 2, n_loads), np.nan),
+        under_extremes=np.tile(bounds[:, :, None], (1, 2, n_loads)),
+        sensor_x=np.asarray(cfg.sensors, dtype=float), window=passing_window(cfg),
+        passing=np.tile(bounds[:, :, None], (1, 2, ns)),
     )  # fmt: skip
 
 

@@ -31,7 +31,13 @@ from slabtrack.config.base import ConfigError
 from slabtrack.config.files import load_config, read_toml
 from slabtrack.config.simulation import SimulationConfig
 from slabtrack.irregularity.kinds import GEOMETRY_KINDS
-from slabtrack.results.metrics import BAND_METRICS, METRICS, RECEIVER_METRICS
+from slabtrack.results.metrics import (
+    BAND_METRICS,
+    ISOLATION_METRICS,
+    METRICS,
+    RECEIVER_METRICS,
+    TRANSITION_METRICS,
+)
 
 TABLE3_GRID = {
     "slab.thickness": [0.2, 0.3, 0.4],
@@ -70,9 +76,20 @@ class Study:
 
 
 def _si_value(cfg: SimulationConfig, key: str) -> Any:
+    """The value of dotted ``key`` in ``cfg`` (SI), list entries by index; a key a route's
+    stretch changes (``track.sections[1].bearings.stiffness``) from that stretch's track."""
+    import re
+
     node: Any = cfg
-    for part in key.split("."):
-        node = getattr(node, part)
+    parts = key.split(".")
+    for i, part in enumerate(parts):
+        match = re.fullmatch(r"(\w+)\[(\d+)\]", part)
+        if match is None:
+            node = getattr(node, part)
+            continue
+        if match[1] == "sections" and len(parts) - i == 3:
+            return _si_value(cfg.section_config(int(match[2])), ".".join(parts[i + 1:]))
+        node = getattr(node, match[1])[int(match[2])]
     return node
 
 
@@ -99,11 +116,14 @@ def build_study(spec: dict | None = None, *, base_dir: Path | None = None) -> St
         config_path = base_dir / config_path
     base = load_config(config_path, preset=spec.get("preset"), overrides=spec.get("set", {}))
     receiver = RECEIVER_METRICS if base.receiver.enabled else ()
-    metrics = tuple(spec.get("metrics", METRICS + receiver + _default_bands(base)))
-    bad = [m for m in metrics if m not in METRICS + RECEIVER_METRICS + BAND_METRICS]
+    route = TRANSITION_METRICS if base.track.sections else ()
+    run = tuple(m for m in METRICS if not (route and m in ISOLATION_METRICS))  # no isolation
+    metrics = tuple(spec.get("metrics", run + receiver + route + _default_bands(base)))
+    bad = [m for m in metrics
+           if m not in METRICS + RECEIVER_METRICS + TRANSITION_METRICS + BAND_METRICS]
     if bad:
         raise ConfigError([("study.metrics", bad, f"unknown metric (known: "
-                            f"{', '.join(METRICS + RECEIVER_METRICS)}, "
+                            f"{', '.join(METRICS + RECEIVER_METRICS + TRANSITION_METRICS)}, "
                             "insertion_loss_<band>Hz)")])  # fmt: skip
     seeds = spec.get("seeds", 0)
     if not isinstance(seeds, int) or seeds < 0:
@@ -220,9 +240,12 @@ def load_study(path: str | Path | None) -> Study:
 
 # ---- running ----------------------------------------------------------------------
 def _default_bands(base: SimulationConfig) -> tuple[str, ...]:
-    """The band-IL metrics of the base configuration's ``[isolation]`` bands."""
+    """The band-IL metrics of the base configuration's ``[isolation]`` bands (none for a
+    route, which has no isolation analysis)."""
     from slabtrack.spectra.bands import third_octave_bands
 
+    if base.track.sections:
+        return ()
     iso = base.isolation
     try:
         labels = third_octave_bands(iso.band_min, iso.band_max).nominal

@@ -57,6 +57,8 @@ class TrackModel:
     soil_stiffness, soil_damping : ndarray
         g, h of the total force from the invert into the soil [N]; on a rigid invert the
         same as the force onto it.
+    stretches : tuple of (int, int, str)
+        First element, one past the last, and type of each stretch (:func:`route`).
     """
 
     mass: sp.csr_matrix
@@ -74,6 +76,17 @@ class TrackModel:
     invert_dofs: np.ndarray | None = None
     soil_stiffness: np.ndarray | None = None
     soil_damping: np.ndarray | None = None
+    stretches: tuple[tuple[int, int, str], ...] = ()
+
+    @property
+    def is_route(self) -> bool:
+        """True when the track has stretches of more than one kind (``track.sections``)."""
+        return len(self.stretches) > 1
+
+    @property
+    def element_has_slab(self) -> np.ndarray:
+        """Whether each element carries a slab, (n_elements,)."""
+        return np.any(self.slab_dofs >= 0, axis=1)
 
     @property
     def has_invert(self) -> bool:
@@ -130,8 +143,14 @@ class TrackModel:
         At a node between two elements the curvature is the mean of both sides.
         """
         vector = np.zeros(self.n_dofs)
-        for e, xi, weight in self._stencil(x, derivative):
-            dofs = self.beam_dofs(beam)[e]
+        stencil = self._stencil(x, derivative)
+        elements = self.beam_dofs(beam)
+        if len(stencil) == 1 and stencil[0][1] == 0.0 and stencil[0][0] > 0:
+            e = stencil[0][0]  # on a node where the beam ends from the left (a slab's end)
+            if np.all(elements[e] < 0) and np.any(elements[e - 1] >= 0):
+                stencil = [(e - 1, 1.0, 1.0)]
+        for e, xi, weight in stencil:
+            dofs = elements[e]
             shape = hermite_shape if derivative == 0 else hermite_curvature
             values = shape(xi, self.element_length)
             for dof, value in zip(dofs, values, strict=True):
@@ -154,6 +173,8 @@ class TrackModel:
         for b, el in enumerate((self.rail_element_dofs, self.slab_dofs)):
             deflection[b, :-1] = el[:, 0]
             deflection[b, -1] = el[-1, 2]
+            ends = (deflection[b, 1:-1] < 0) & (el[:-1, 2] >= 0)  # a beam ending at the node
+            deflection[b, 1:-1][ends] = el[:-1, 2][ends]
             for j in range(n_nodes):
                 stencil = self._stencil(j * self.element_length, 2)
                 for slot, (e, xi, weight) in zip((0, 4), stencil, strict=False):
@@ -198,6 +219,50 @@ def support_layer(cfg: SimulationConfig) -> str:
     return "pads" if cfg.track.type == "direct_fixation" else "bearings"
 
 
+@dataclass(frozen=True)
+class Stretch:
+    """A stretch of the track of one type and one set of layers: elements ``first`` to
+    ``stop - 1`` and the uniform configuration they follow."""
+
+    first: int
+    stop: int
+    config: SimulationConfig
+
+    @property
+    def has_slab(self) -> bool:
+        """True on a floating slab."""
+        return self.config.track.type != "direct_fixation"
+
+    @property
+    def elements(self) -> np.ndarray:
+        """The elements of the stretch."""
+        return np.arange(self.first, self.stop)
+
+
+def _same_track(a: SimulationConfig, b: SimulationConfig) -> bool:
+    return (a.track.type == b.track.type and a.pads == b.pads and a.slab == b.slab
+            and a.bearings == b.bearings)  # fmt: skip
+
+
+def route(cfg: SimulationConfig) -> tuple[Stretch, ...]:
+    """The stretches of the track: the whole track (no ``track.sections``), or the sections
+    in order, neighbours of the same type and layers joined into one stretch (a slab joint
+    between them is ``slab.segment_length``)."""
+    n_el = cfg.track.n_elements
+    if not cfg.track.sections:
+        return (Stretch(0, n_el, cfg),)
+    le = cfg.track.element_length
+    out: list[Stretch] = []
+    for i, section in enumerate(cfg.track.sections):
+        part = cfg.section_config(i)
+        first, stop = round(section.start / le), round(section.end / le)
+        if out and _same_track(out[-1].config, part):
+            out[-1] = Stretch(out[-1].first, stop, out[-1].config)
+        else:
+            out.append(Stretch(first, stop, part))
+    return tuple(out)
+
+
 def layer_coefficients(cfg: SimulationConfig, layer: str) -> tuple[float, float]:
     """Stiffness and damping per metre of a layer [N/m^2, N s/m^2] (the soil: the
     invert's support stiffness and damping)."""
@@ -207,15 +272,24 @@ def layer_coefficients(cfg: SimulationConfig, layer: str) -> tuple[float, float]
     return section.stiffness, section.damping
 
 
-def _number_dofs(cfg: SimulationConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+def _number_dofs(cfg: SimulationConfig, stretches: tuple[Stretch, ...]
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:  # fmt: skip
     """Full DOF numbering: rail (n_nodes, 2), slab and invert per element (n_el, 4 each),
-    total count.  Without a slab (direct fixation) or an invert beam, that map is -1."""
-    n_el = cfg.track.n_elements
-    has_slab = cfg.track.type != "direct_fixation"
+    total count.  Where there is no slab (direct fixation) or no invert beam, that map is
+    -1; a slab joint (a segment end, or two slabs meeting) gives the slab to its right its
+    own DOFs at the node."""
+    n_el, le = cfg.track.n_elements, cfg.track.element_length
     has_invert = cfg.invert.type == "beam"
-    seg = cfg.slab.segment_length
-    per_segment = 0 if seg == "continuous" or not has_slab else round(
-        seg / cfg.track.element_length)  # fmt: skip
+    slab_el = np.zeros(n_el, dtype=bool)
+    joint = np.zeros(n_el + 1, dtype=bool)
+    for s in stretches:
+        if not s.has_slab:
+            continue
+        slab_el[s.first : s.stop] = True
+        joint[s.first] = True  # another slab may end here
+        seg = s.config.slab.segment_length
+        if seg != "continuous":
+            joint[s.first : s.stop : round(seg / le)] = True
     rail = np.zeros((n_el + 1, 2), dtype=np.int64)
     slab_left = -np.ones((n_el + 1, 2), dtype=np.int64)  # used by the element left of node
     slab_right = -np.ones((n_el + 1, 2), dtype=np.int64)  # used by the element right of node
@@ -224,10 +298,15 @@ def _number_dofs(cfg: SimulationConfig) -> tuple[np.ndarray, np.ndarray, np.ndar
     for node in range(n_el + 1):
         rail[node] = (count, count + 1)
         count += 2
-        if has_slab:
-            slab_left[node] = slab_right[node] = (count, count + 1)
+        left = node > 0 and slab_el[node - 1]
+        right = node < n_el and slab_el[node]
+        if left or right:
+            if left:
+                slab_left[node] = (count, count + 1)
+            if right:
+                slab_right[node] = (count, count + 1)
             count += 2
-            if per_segment and 0 < node < n_el and node % per_segment == 0:
+            if left and right and joint[node]:
                 slab_right[node] = (count, count + 1)
                 count += 2
         if has_invert:
@@ -286,19 +365,25 @@ def layout(cfg: SimulationConfig, layer: str) -> str:
     return "continuous" if layer == "invert" else getattr(cfg, layer).layout
 
 
-def _layer_unit_matrix(cfg, layer: str, dofs: np.ndarray, n: int, coupled: bool):  # noqa: ANN001, ANN202
-    """A layer per unit stiffness: consistent continuous layer, or discrete springs of
-    ``spacing`` each through the shape functions.  ``coupled`` layers act between the
-    first and second half of ``dofs`` (the beam above and the beam below), the others
-    between the beam above and the ground."""
+def _layer_unit_matrix(stretch: Stretch, layer: str, dofs: np.ndarray, n: int,
+                       coupled: bool):  # noqa: ANN202
+    """A layer of ``stretch`` per unit stiffness: a consistent continuous layer on its
+    elements, or discrete springs of ``spacing`` each through the shape functions at the
+    support positions inside it (the grid ``offset + i spacing`` from the track's start;
+    a support on a stretch boundary belongs to the stretch to its right).  ``coupled``
+    layers act between the first and second half of ``dofs`` (per element: the beam above
+    and the beam below), the others between the beam above and the ground."""
+    cfg = stretch.config
     le = cfg.track.element_length
     if layout(cfg, layer) == "continuous":
         unit = layer_matrix(1.0, le)
         block = np.block([[unit, -unit], [-unit, unit]]) if coupled else unit
-        return _scatter(dofs, block, n)
+        return _scatter(dofs[stretch.first : stretch.stop], block, n)
     section = getattr(cfg, layer)
     positions = discrete_positions(section.spacing, section.offset, cfg.track.length)
     elements, shapes = _point_shapes(cfg, positions)
+    inside = (elements >= stretch.first) & (elements < stretch.stop)
+    elements, shapes = elements[inside], shapes[inside]
     g = np.hstack([shapes, -shapes]) if coupled else shapes
     blocks = section.spacing * g[:, :, None] * g[:, None, :]
     return _scatter(dofs[elements], blocks, n)
@@ -314,37 +399,49 @@ def beam_properties(cfg: SimulationConfig) -> dict[str, tuple[float, float]]:
 def assemble_track(cfg: SimulationConfig) -> TrackModel:
     """Assemble M, C, K of the track described by ``cfg``.
 
-    Each beam adds its Hermite stiffness and consistent mass; each layer of
-    :func:`layers` couples the beam above to the beam below as ``[[S, -S], [-S, S]]``,
-    or adds ``S`` on the beam above when it stands on the ground.  Layers are consistent
-    continuous layers or discrete springs and dashpots placed through the shape
-    functions.  The force onto the invert is the support layer's (bearings, or pads for
-    direct fixation); the force into the soil is the soil layer's on a beam invert, the
-    same on a rigid one.
+    Each beam adds its Hermite stiffness and consistent mass (the slab only on the
+    floating-slab stretches, with their own properties); each layer of :func:`layers`
+    couples the beam above to the beam below as ``[[S, -S], [-S, S]]``, or adds ``S`` on
+    the beam above when it stands on the ground, on the elements of its stretch.  Layers
+    are consistent continuous layers or discrete springs and dashpots placed through the
+    shape functions.  The force onto the invert is the support layer's of each stretch
+    (bearings, or pads for direct fixation); the force into the soil is the soil layer's
+    on a beam invert, the same on a rigid one.
     """
     le = cfg.track.element_length
     n_el = cfg.track.n_elements
-    rail, slab, invert, n_full = _number_dofs(cfg)
+    stretches = route(cfg)
+    rail, slab, invert, n_full = _number_dofs(cfg, stretches)
     beams = {"rail": np.hstack([rail[:-1], rail[1:]]), "slab": slab, "invert": invert}
-    properties = beam_properties(cfg)
     mass = sp.csr_matrix((n_full, n_full))
     stiffness = sp.csr_matrix((n_full, n_full))
     damping = sp.csr_matrix((n_full, n_full))
-    for beam, dofs in beams.items():
-        if np.any(dofs >= 0):
-            ei, m = properties[beam]
-            mass = mass + _scatter(dofs, beam_mass(m, le), n_full)
-            stiffness = stiffness + _scatter(dofs, beam_stiffness(ei, le), n_full)
-    forces = {}  # layer -> (g, h): the layer's total force, g . u + h . v [N]
-    for layer, (above, below) in layers(cfg).items():
-        dofs = beams[above] if below is None else np.hstack([beams[above], beams[below]])
-        unit = _layer_unit_matrix(cfg, layer, dofs, n_full, coupled=below is not None)
-        k, c = layer_coefficients(cfg, layer)
-        stiffness = stiffness + k * unit
-        damping = damping + c * unit
-        translation = np.zeros(n_full)  # the beam above moved down by one, the rest still
-        translation[beams[above][:, [0, 2]].ravel()] = 1.0
-        forces[layer] = (k * (unit @ translation), c * (unit @ translation))
+    onto = [np.zeros(n_full), np.zeros(n_full)]  # g, h: the force onto the invert g.u + h.v
+    into = [np.zeros(n_full), np.zeros(n_full)]  # the force into the soil
+    for stretch in stretches:
+        properties = beam_properties(stretch.config)
+        rows = stretch.elements
+        for beam, dofs in beams.items():
+            if np.any(dofs[rows] >= 0):
+                ei, m = properties[beam]
+                mass = mass + _scatter(dofs[rows], beam_mass(m, le), n_full)
+                stiffness = stiffness + _scatter(dofs[rows], beam_stiffness(ei, le), n_full)
+        support = support_layer(stretch.config)
+        for layer, (above, below) in layers(stretch.config).items():
+            dofs = beams[above] if below is None else np.hstack([beams[above], beams[below]])
+            unit = _layer_unit_matrix(stretch, layer, dofs, n_full, coupled=below is not None)
+            k, c = layer_coefficients(stretch.config, layer)
+            stiffness = stiffness + k * unit
+            damping = damping + c * unit
+            translation = np.zeros(n_full)  # the beam above moved down by one, the rest still
+            moved = beams[above][rows][:, [0, 2]].ravel()
+            translation[moved[moved >= 0]] = 1.0
+            for total, kind in ((onto, layer == support), (into, layer == "invert")):
+                if kind:
+                    total[0] += k * (unit @ translation)
+                    total[1] += c * (unit @ translation)
+    if cfg.invert.type != "beam":
+        into = onto
 
     fixed = _constrained(cfg, rail, slab, invert)
     keep = np.setdiff1d(np.arange(n_full), fixed)
@@ -358,8 +455,7 @@ def assemble_track(cfg: SimulationConfig) -> TrackModel:
         out.eliminate_zeros()
         return out
 
-    onto = forces[support_layer(cfg)]
-    into = forces.get("invert", onto)
+    slabs = [s for s in stretches if s.has_slab]
     return TrackModel(
         mass=reduce(mass),
         damping=reduce(damping),
@@ -371,10 +467,10 @@ def assemble_track(cfg: SimulationConfig) -> TrackModel:
         foundation_stiffness=onto[0][keep],
         foundation_damping=onto[1][keep],
         rail_bending_stiffness=cfg.rail.bending_stiffness,
-        slab_bending_stiffness=0.0 if cfg.track.type == "direct_fixation" else
-        cfg.slab.bending_stiffness,
-        track_type=cfg.track.type,
+        slab_bending_stiffness=slabs[0].config.slab.bending_stiffness if slabs else 0.0,
+        track_type="floating_slab" if slabs else "direct_fixation",
         invert_dofs=index_or_none[invert],
         soil_stiffness=into[0][keep],
         soil_damping=into[1][keep],
+        stretches=tuple((s.first, s.stop, s.config.track.type) for s in stretches),
     )  # fmt: skip

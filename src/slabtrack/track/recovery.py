@@ -41,12 +41,14 @@ from slabtrack.track.elements import (
 )
 from slabtrack.track.model import (
     BEAMS,
+    Stretch,
     TrackModel,
     beam_properties,
     discrete_positions,
     layer_coefficients,
     layers,
     layout,
+    route,
 )
 
 QUANTITIES = ("rail_moment", "slab_moment", "rail_shear", "slab_shear")
@@ -68,8 +70,9 @@ class ElementMatrices:
         Element matrices, layers included; summed over the elements they give the
         assembled matrices of :class:`TrackModel`.
     supports : list of list of tuple
-        Per element, the discrete supports inside it: ``(s, layer, spacing)`` with ``s``
-        the local position [m] and ``layer`` "pads" or "bearings".
+        Per element, the discrete supports inside it: ``(s, layer, spacing, stretch)``
+        with ``s`` the local position [m], ``layer`` "pads" or "bearings" and the index of
+        the stretch (:func:`slabtrack.track.model.route`) whose layer it is.
     """
 
     dofs: np.ndarray
@@ -94,6 +97,15 @@ def _coupling(cfg: SimulationConfig, layer: str, shape: np.ndarray, width: int) 
     return g
 
 
+def _stretch_of(cfg: SimulationConfig) -> tuple[tuple[Stretch, ...], np.ndarray]:
+    """The stretches of the track and the stretch of each element."""
+    stretches = route(cfg)
+    which = np.zeros(cfg.track.n_elements, dtype=np.int64)
+    for i, s in enumerate(stretches):
+        which[s.first : s.stop] = i
+    return stretches, which
+
+
 def element_matrices(cfg: SimulationConfig, track: TrackModel) -> ElementMatrices:
     """Element matrices of the track of ``cfg``, the same as :func:`assemble_track` sums."""
     le, n_el = track.element_length, track.n_elements
@@ -102,33 +114,40 @@ def element_matrices(cfg: SimulationConfig, track: TrackModel) -> ElementMatrice
     k = np.zeros((n_el, width, width))
     c = np.zeros((n_el, width, width))
     m = np.zeros((n_el, width, width))
-    properties = beam_properties(cfg)
-    for beam in BEAMS[: width // 4]:
-        ei, mass = properties[beam]
-        s = _slot(beam)
-        k[:, s, s] = beam_stiffness(ei, le)
-        m[:, s, s] = beam_mass(mass, le)
-    supports: list[list[tuple[float, str, float]]] = [[] for _ in range(n_el)]
+    supports: list[list[tuple[float, str, float, int]]] = [[] for _ in range(n_el)]
     unit = layer_matrix(1.0, le)
-    for layer, (above, below) in layers(cfg).items():
-        stiff, damp = layer_coefficients(cfg, layer)
-        if layout(cfg, layer) == "continuous":
-            block = np.zeros((width, width))
-            a, b = _slot(above), _slot(below)
-            block[a, a] = unit
-            if b is not None:
-                block[b, b], block[a, b], block[b, a] = unit, -unit, -unit
-            k += stiff * block
-            c += damp * block
-            continue
-        section = getattr(cfg, layer)
-        for x in discrete_positions(section.spacing, section.offset, cfg.track.length):
-            e = element_at(float(x), le, n_el)
-            xi = float(np.clip(x / le - e, 0.0, 1.0))
-            g = _coupling(cfg, layer, hermite_shape(xi, le), width)
-            k[e] += stiff * section.spacing * np.outer(g, g)
-            c[e] += damp * section.spacing * np.outer(g, g)
-            supports[e].append((xi * le, layer, section.spacing))
+    stretches, _ = _stretch_of(cfg)
+    for index, stretch in enumerate(stretches):
+        part, rows = stretch.config, slice(stretch.first, stretch.stop)
+        properties = beam_properties(part)
+        for beam in BEAMS[: width // 4]:
+            if beam == "slab" and not stretch.has_slab:
+                continue
+            ei, mass = properties[beam]
+            sl = _slot(beam)
+            k[rows, sl, sl] = beam_stiffness(ei, le)
+            m[rows, sl, sl] = beam_mass(mass, le)
+        for layer, (above, below) in layers(part).items():
+            stiff, damp = layer_coefficients(part, layer)
+            if layout(part, layer) == "continuous":
+                block = np.zeros((width, width))
+                a, b = _slot(above), _slot(below)
+                block[a, a] = unit
+                if b is not None:
+                    block[b, b], block[a, b], block[b, a] = unit, -unit, -unit
+                k[rows] += stiff * block
+                c[rows] += damp * block
+                continue
+            section = getattr(part, layer)
+            for x in discrete_positions(section.spacing, section.offset, cfg.track.length):
+                e = element_at(float(x), le, n_el)
+                if not stretch.first <= e < stretch.stop:
+                    continue
+                xi = float(np.clip(x / le - e, 0.0, 1.0))
+                g = _coupling(part, layer, hermite_shape(xi, le), width)
+                k[e] += stiff * section.spacing * np.outer(g, g)
+                c[e] += damp * section.spacing * np.outer(g, g)
+                supports[e].append((xi * le, layer, section.spacing, index))
     return ElementMatrices(dofs, k, c, m, supports)
 
 
@@ -170,13 +189,16 @@ class RecoveryOperators:
 
 
 def point_element(track: TrackModel, x: float) -> tuple[int, float]:
-    """Element and local coordinate s [m] of ``x``: the element to the right of a node,
-    the last element at the track's end."""
+    """Element and local coordinate s [m] of ``x``: the element to the right of a node (the
+    one to its left where a slab ends there), the last element at the track's end."""
     le = track.element_length
     q = mesh_coordinate(x, le)
     if q == int(q):  # on a node (within the tolerance of element_at)
         x = q * le
     e = element_at(x, le, track.n_elements)
+    has = track.element_has_slab
+    if q == int(q) and 0 < q == e and not has[e] and has[e - 1]:  # a slab ending here
+        e -= 1
     return e, min(max(x - e * le, 0.0), le)
 
 
@@ -204,37 +226,36 @@ def recovery_operators(
     weights = np.zeros((n, 4, 3, width))
     element = np.zeros(n, dtype=np.int64)
     local = np.zeros(n)
-    # distributed reaction per metre on rail and slab: (kind u/v/a, coefficient, layer)
-    density: dict[str, list] = {"rail": [(2, cfg.rail.mass, None)],
-                                "slab": [(2, cfg.slab.mass, None)]}  # fmt: skip
-    for layer, (above, below) in layers(cfg).items():
-        if layout(cfg, layer) != "continuous":
-            continue
-        for kind, coef in enumerate(layer_coefficients(cfg, layer)):
-            for beam, sign in ((above, 1.0), (below, -1.0)):
-                if beam in density:
-                    density[beam].append((kind, sign * coef, layer))
     for p, x in enumerate(positions):
         element[p], local[p] = point_element(track, float(x))
+    stretches, stretch_of = _stretch_of(cfg)
     j_int, i_int = _shape_moments(local, le)
     for kind, mats in enumerate((el.stiffness, el.damping, el.mass)):
         mat = mats[element]  # (points, width, width)
         for b in range(2):  # M(s) = f[1] - s f[0] + ..., V(s) = -f[0] + ...
             weights[:, b, kind] = mat[:, 4 * b + 1] - local[:, None] * mat[:, 4 * b]
             weights[:, 2 + b, kind] = -mat[:, 4 * b]
-    for b, beam in enumerate(("rail", "slab")):
-        for kind, coef, layer in density[beam]:
-            weights[:, b, kind] += coef * _pattern(cfg, layer, beam, i_int, width)
-            weights[:, 2 + b, kind] += coef * _pattern(cfg, layer, beam, j_int, width)
+    for index, stretch in enumerate(stretches):
+        points = stretch_of[element] == index
+        if not points.any():
+            continue
+        part = stretch.config
+        for b, beam in enumerate(("rail", "slab")):
+            for kind, coef, layer in _densities(part, stretch.has_slab)[beam]:
+                weights[points, b, kind] += coef * _pattern(part, layer, beam, i_int[points],
+                                                            width)  # fmt: skip
+                weights[points, 2 + b, kind] += coef * _pattern(part, layer, beam,
+                                                                j_int[points], width)  # fmt: skip
     with_supports = [p for p in range(n) if el.supports[element[p]]]
     for p in with_supports:
         e, s = element[p], local[p]
-        for a, layer, spacing in el.supports[e]:
+        for a, layer, spacing, index in el.supports[e]:
             if a > s:
                 continue
-            stiff, damp = layer_coefficients(cfg, layer)
-            g = _coupling(cfg, layer, hermite_shape(a / le, le), width)
-            above, below = layers(cfg)[layer]
+            part = stretches[index].config
+            stiff, damp = layer_coefficients(part, layer)
+            g = _coupling(part, layer, hermite_shape(a / le, le), width)
+            above, below = layers(part)[layer]
             for beam, sign in ((above, 1.0), (below, -1.0)):
                 if beam not in ("rail", "slab"):
                     continue
@@ -243,6 +264,21 @@ def recovery_operators(
                     weights[p, b, kind] += sign * coef * spacing * (s - a) * g
                     weights[p, 2 + b, kind] += sign * coef * spacing * g
     return RecoveryOperators(el.dofs[element], weights, element, local)
+
+
+def _densities(cfg: SimulationConfig, has_slab: bool) -> dict[str, list]:
+    """The distributed reactions per metre on rail and slab of a stretch's uniform track:
+    (kind u/v/a, coefficient, layer or None for the beam's inertia)."""
+    density: dict[str, list] = {"rail": [(2, cfg.rail.mass, None)],
+                                "slab": [(2, cfg.slab.mass, None)] if has_slab else []}
+    for layer, (above, below) in layers(cfg).items():
+        if layout(cfg, layer) != "continuous":
+            continue
+        for kind, coef in enumerate(layer_coefficients(cfg, layer)):
+            for beam, sign in ((above, 1.0), (below, -1.0)):
+                if beam in density:
+                    density[beam].append((kind, sign * coef, layer))
+    return density
 
 
 def _pattern(cfg: SimulationConfig, layer: str | None, beam: str, values: np.ndarray,
@@ -310,4 +346,99 @@ def recover(
             dm, dv = load_influence(ops.local[i], x - e * le, le)
             out[i, 0] -= p * dm
             out[i, 2] -= p * dv
+    return out
+
+
+MOVING_TERMS = 6
+"""Rows of :class:`MovingPointOperators` ``table``: the constant term, s, and the four
+shape-function moments I_q(s) (:func:`moving_terms`)."""
+
+
+def moving_terms(s: float, length: float) -> tuple[float, ...]:
+    """``1, s, I_1(s) .. I_4(s)`` with ``I_q(s) = int_0^s (s - t) N_q(t) dt`` of the Hermite
+    cubics in closed form: the coefficients of the rail moment at local ``s`` on the rows of
+    :class:`MovingPointOperators` ``table``."""
+    s2 = s * s
+    s4 = s2 * s2
+    s5 = s4 * s
+    l1, l2 = length, length * length
+    l3 = l2 * length
+    return (1.0, s, 0.5 * s2 - 0.25 * s4 / l2 + 0.1 * s5 / l3,
+            s2 * s / 6.0 - s4 / (6.0 * l1) + 0.05 * s5 / l2,
+            0.25 * s4 / l2 - 0.1 * s5 / l3, -s4 / (12.0 * l1) + 0.05 * s5 / l2)  # fmt: skip
+
+
+@dataclass(frozen=True)
+class MovingPointOperators:
+    """The rail moment at any point of any element, for the points that move (the wheels).
+
+    In element ``e`` at local ``s`` the rail moment's weights on the element's u, v, a are
+    ``sum_r moving_terms(s)[r] table[which[e], r] + sum_{a_j <= s} (s - a_j)
+    support_g[which[e], j]``, the same as :func:`recovery_operators` gives at that point
+    (the loads in the element are subtracted as there).
+
+    Attributes
+    ----------
+    dofs : ndarray, shape (n_elements, 8 or 12)
+        Free-DOF index of each element's local DOFs (rail first); -1 where constrained.
+    table : ndarray, shape (n_sets, MOVING_TERMS, 3, 8 or 12)
+        The weight sets: rows of the element's end forces (the constant term and the one
+        in s) and the distributed reactions' shape moments, on u, v, a.
+    which : ndarray, shape (n_elements,)
+        Weight set of each element (one set per element here; the step loop's recorder
+        keeps the distinct ones).
+    support_a : ndarray, shape (n_sets, n_supports)
+        Local positions of the discrete supports inside the element [m] (+inf: none).
+    support_g : ndarray, shape (n_sets, n_supports, 3, 8 or 12)
+        Their reactions' weights on u, v, a per metre of lever arm.
+    """
+
+    dofs: np.ndarray
+    table: np.ndarray
+    which: np.ndarray
+    support_a: np.ndarray
+    support_g: np.ndarray
+
+
+def moving_point_operators(
+    cfg: SimulationConfig, track: TrackModel, elements: ElementMatrices | None = None
+) -> MovingPointOperators:
+    """:class:`MovingPointOperators` of the track of ``cfg`` (rail moment anywhere)."""
+    el = elements or element_matrices(cfg, track)
+    n_el, width = el.dofs.shape
+    le = track.element_length
+    full = np.zeros((n_el, MOVING_TERMS, 3, width))
+    for kind, mats in enumerate((el.stiffness, el.damping, el.mass)):
+        full[:, 0, kind] = mats[:, 1]  # M(s) = f[1] - s f[0] + ...
+        full[:, 1, kind] = -mats[:, 0]
+    stretches, stretch_of = _stretch_of(cfg)
+    for index, stretch in enumerate(stretches):
+        rows = stretch_of == index
+        for kind, coef, layer in _densities(stretch.config, stretch.has_slab)["rail"]:
+            full[rows, 2:, kind] += coef * _pattern(stretch.config, layer, "rail", np.eye(4),
+                                                    width)  # fmt: skip
+    n_sup = max(1, max(len(s) for s in el.supports))
+    sup_a = np.full((n_el, n_sup), np.inf)
+    sup_g = np.zeros((n_el, n_sup, 3, width))
+    for e, supports in enumerate(el.supports):
+        for j, (a, layer, spacing, index) in enumerate(supports):
+            part = stretches[index].config
+            if layers(part)[layer][0] != "rail":
+                continue
+            g = _coupling(part, layer, hermite_shape(a / le, le), width)
+            stiff, damp = layer_coefficients(part, layer)
+            sup_a[e, j] = a
+            sup_g[e, j, 0], sup_g[e, j, 1] = stiff * spacing * g, damp * spacing * g
+    return MovingPointOperators(el.dofs, full, np.arange(n_el), sup_a, sup_g)
+
+
+def moving_point_moment(ops: MovingPointOperators, e: int, s: float, length: float
+                        ) -> np.ndarray:  # fmt: skip
+    """The rail moment's weights (3, 8 or 12) on element ``e``'s u, v, a at local ``s``
+    (loads excluded): the plain-numpy twin of the step loop's evaluation."""
+    w = ops.which[e]
+    out = np.einsum("r,rkd->kd", np.asarray(moving_terms(s, length)), ops.table[w])
+    for a, g in zip(ops.support_a[w], ops.support_g[w], strict=True):
+        if a <= s:
+            out += (s - a) * g
     return out
