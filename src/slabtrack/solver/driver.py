@@ -27,6 +27,7 @@ from slabtrack.solver.kernel import (
 from slabtrack.solver.setup import (
     initial_positions,
     load_vector,
+    moment_recorder,
     recorder,
     track_arguments,
     vehicle_arguments,
@@ -143,10 +144,9 @@ class Simulation:
         )  # fmt: skip
         self.vehicle_args = vehicle_arguments(vehicle, nm)
         self.state = State(self.u, self.v, self.a, self.z, self.zd, self.zdd)
-        self.recorder = recorder(
-            cfg, track, self.every, self.n_steps // self.every + 1, len(self.wheel_x0),
-            len(self.z), len(self.wheel_x0) + len(self.load_x0),
-        )  # fmt: skip
+        samples, points = self.n_steps // self.every + 1, len(self.wheel_x0) + len(self.load_x0)
+        self.recorder = recorder(cfg, track, self.every, samples, len(self.wheel_x0), len(self.z))
+        self.moments = moment_recorder(cfg, track, samples, points)
         self.steps_done = 0
         self.code, self.message = Code.COMPLETE, ""
         self.solver_time = 0.0
@@ -197,7 +197,7 @@ class Simulation:
                           delta=self.delta)  # fmt: skip
         code, steps = self.kernel(
             self.steps_done, count, self.track_args, self.motion, self.vehicle_args, contact,
-            self.state, self.recorder,
+            self.state, self.recorder, self.moments,
         )  # fmt: skip
         self.solver_time += time.perf_counter() - started
         self.steps_done += steps
@@ -226,12 +226,12 @@ class Simulation:
             vehicle_state=rec.vehicle_state[:kept],
             vehicle_acceleration=rec.vehicle_acceleration[:kept],
             envelope=rec.envelope,
-            moments=rec.moments.moments[:kept],
-            moment_extremes=rec.moments.extremes,
-            moment_envelope=rec.moments.envelope,
-            under=rec.moments.under[:kept],
-            under_extremes=rec.moments.under_extremes,
-            passing=rec.moments.passing,
+            moments=self.moments.moments[:kept],
+            moment_extremes=self.moments.extremes,
+            moment_envelope=self.moments.envelope,
+            under=self.moments.under[:kept],
+            under_extremes=self.moments.under_extremes,
+            passing=self.moments.passing,
             probe_extremes=rec.probe_extremes,
             force_extremes=rec.force_extremes,
             foundation_extremes=rec.foundation_extremes,

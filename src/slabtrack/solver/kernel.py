@@ -280,12 +280,14 @@ def back_substitution_update(factor, z, du, u, v, a, ut, vt, found_k, found_c, n
 
 
 @njit(cache=True)
-def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recorder):  # noqa: ANN001, ANN201
+def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recorder, moments):  # noqa: ANN001, ANN201, E501
     """Advance the coupled system ``n_steps`` steps from global step ``first_step``.
 
     The arguments are the named tuples :class:`Track`, :class:`Motion`,
-    :class:`Vehicle`, :class:`Contact`, :class:`State` (updated in place) and
-    :class:`Recorder`, assembled by :class:`slabtrack.solver.driver.Simulation`.
+    :class:`Vehicle`, :class:`Contact`, :class:`State` (updated in place),
+    :class:`~slabtrack.solver.recording.Recorder` and
+    :class:`~slabtrack.solver.recording.MomentRecorder`, assembled by
+    :class:`slabtrack.solver.driver.Simulation`.
 
     Returns ``(status, steps_done)`` with status OK, NEWTON_FAILED, NOT_FINITE or
     EXPLODED (a displacement beyond ``track.limit``).
@@ -302,6 +304,7 @@ def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recor
     veh_kinv, veh_m, veh_c = vehicle.kinv, vehicle.mass, vehicle.damping
     veh_k, veh_w, wheel_local = vehicle.stiffness, vehicle.gravity, vehicle.wheel_local
     sample_every, counters = recorder.sample_every, recorder.newton_iterations
+    deflection_idx, envelope = recorder.deflection_idx, recorder.envelope
     a1, a2, a3, a4, a5, a6 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
     n = factor.shape[1]
     n_el = rail_el.shape[0]
@@ -334,7 +337,8 @@ def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recor
     if first_step == 0:
         fsum = _foundation_force(u, v, found_k, found_c, n)
         record_state(state, force, fsum, recorder, 0, True)
-        record_moments(state, force, 0.0, length, motion, recorder, 0, True)
+        record_moments(state, force, 0.0, length, motion, moments, deflection_idx, envelope, 0,
+                       True)  # fmt: skip
     for i in range(n):
         ut[i] = a3 * v[i] + (1.0 + a4) * a[i]
         vt[i] = (1.0 + a5) * v[i] + a6 * a[i]
@@ -446,5 +450,6 @@ def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recor
         done = step + 1
         sample, sampled = done // sample_every, done % sample_every == 0
         record_state(state, force, fsum, recorder, sample, sampled)
-        record_moments(state, force, t, length, motion, recorder, sample, sampled)
+        record_moments(state, force, t, length, motion, moments, deflection_idx, envelope, sample,
+                       sampled)  # fmt: skip
     return OK, n_steps

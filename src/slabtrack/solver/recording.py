@@ -8,9 +8,9 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from numba import njit, uintp
 
-from slabtrack.track.elements import element_at, hermite_into
+from slabtrack.track.elements import element_at, hermite_into, hermite_values
 
 
 class RecoveryPoints(NamedTuple):
@@ -47,8 +47,8 @@ class NodeRecovery(NamedTuple):
 
 class MovingPoints(NamedTuple):
     """The rail moment anywhere, for the wheels and moving loads
-    (:class:`slabtrack.track.recovery.MovingPointOperators`, the distinct weight sets,
-    constrained DOFs at slot n)."""
+    (:class:`slabtrack.track.recovery.MovingPointOperators`: its distinct weight sets,
+    ``table`` and ``support_g`` flattened in C order, constrained DOFs at slot n)."""
 
     dofs: np.ndarray
     table: np.ndarray
@@ -141,7 +141,9 @@ class Recorder(NamedTuple):
     """Samples of the force into the soil [N] (empty on a rigid invert)."""
     soil_extremes: np.ndarray
     """Every-step max, min of the force into the soil, (2,)."""
-    moments: MomentRecorder
+    equilibrium: bool
+    """The along-track moment envelopes by equilibrium (in :func:`record_moments`), else by
+    curvature (here)."""
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"})
@@ -303,60 +305,76 @@ def _update_equilibrium_envelopes(u, v, a, deflection_idx, nodes, lx, lp, n_load
 
 
 @njit(cache=True, inline="always", fastmath={"reassoc", "contract"})
-def _under_point(u, v, a, ops, x, lx, lp, n_loads, length, shape):  # noqa: ANN001, ANN202
+def _under_point(u, v, a, dofs, table, which, sup_a, sup_g, x, lx, lp, n_loads, length):  # noqa: ANN001, ANN202
     """Rail deflection and rail moment (element equilibrium, the loads in the element
-    subtracted) at ``x`` (:class:`MovingPoints`)."""
-    dofs, table = ops.dofs, ops.table
+    subtracted) at ``x`` (the arrays of :class:`MovingPoints`).  Scalar work only, inlined:
+    a call with array arguments costs more than the arithmetic here."""
     n_el = dofs.shape[0]
     e = element_at(x, length, n_el)
     s = x - e * length
-    hermite_into(s / length, length, shape)
-    w = 0.0
-    for q in range(4):
-        w += shape[q] * u[dofs[e, q]]
-    t = ops.which[e]
+    n0, n1, n2, n3 = hermite_values(s / length, length)
+    w = n0 * u[dofs[e, 0]] + n1 * u[dofs[e, 1]] + n2 * u[dofs[e, 2]] + n3 * u[dofs[e, 3]]
+    t = which[e]
+    r = s / length
     s2 = s * s
-    s4 = s2 * s2
-    s5 = s4 * s
-    l2 = length * length
-    l3 = l2 * length
-    c2 = 0.5 * s2 - 0.25 * s4 / l2 + 0.1 * s5 / l3  # moving_terms, recovery.py
-    c3 = s2 * s / 6.0 - s4 / (6.0 * length) + 0.05 * s5 / l2
-    c4 = 0.25 * s4 / l2 - 0.1 * s5 / l3
-    c5 = -s4 / (12.0 * length) + 0.05 * s5 / l2
-    m = 0.0
-    for d in range(dofs.shape[1]):
+    q2, q3 = s2 * r * r, s2 * r * r * r  # s^4 / l^2, s^5 / l^3
+    c2 = 0.5 * s2 - 0.25 * q2 + 0.1 * q3  # moving_terms, recovery.py
+    c3 = s2 * (s / 6.0 - r * s / 6.0 + 0.05 * r * r * s)
+    c4 = 0.25 * q2 - 0.1 * q3
+    c5 = s2 * s * (-r / 12.0 + 0.05 * r * r)
+    width = uintp(dofs.shape[1])  # flat unsigned offsets: no wrap-around checks (banded)
+    base = uintp(t) * uintp(6 * 3) * width
+    m0 = m1 = m2 = m3 = m4 = m5 = 0.0  # the rows of table on the element's u, v, a
+    for d in range(width):
         i = dofs[e, d]
         ui, vi, ai = u[i], v[i], a[i]
-        for kind in range(3):
-            xk = ui if kind == 0 else (vi if kind == 1 else ai)
-            wgt = (table[t, 0, kind, d] + s * table[t, 1, kind, d] + c2 * table[t, 2, kind, d]
-                   + c3 * table[t, 3, kind, d] + c4 * table[t, 4, kind, d]
-                   + c5 * table[t, 5, kind, d])  # fmt: skip
-            for j in range(ops.support_a.shape[1]):
-                arm = s - ops.support_a[t, j]
-                if arm >= 0.0:
-                    wgt += arm * ops.support_g[t, j, kind, d]
-            m += wgt * xk
-    for k in range(n_loads):
+        o = base + d
+        m0 += table[o] * ui + table[o + width] * vi + table[o + 2 * width] * ai
+        o += 3 * width
+        m1 += table[o] * ui + table[o + width] * vi + table[o + 2 * width] * ai
+        o += 3 * width
+        m2 += table[o] * ui + table[o + width] * vi + table[o + 2 * width] * ai
+        o += 3 * width
+        m3 += table[o] * ui + table[o + width] * vi + table[o + 2 * width] * ai
+        o += 3 * width
+        m4 += table[o] * ui + table[o + width] * vi + table[o + 2 * width] * ai
+        o += 3 * width
+        m5 += table[o] * ui + table[o + width] * vi + table[o + 2 * width] * ai
+    n_sup = uintp(sup_a.shape[1])
+    for j in range(n_sup):  # the discrete supports behind s
+        arm = s - sup_a[t, j]
+        if arm >= 0.0:
+            o = (uintp(t) * n_sup + j) * uintp(3) * width
+            for d in range(width):
+                i = dofs[e, d]
+                m0 += arm * (sup_g[o + d] * u[i] + sup_g[o + width + d] * v[i]
+                             + sup_g[o + 2 * width + d] * a[i])  # fmt: skip
+    m = m0 + s * m1 + c2 * m2 + c3 * m3 + c4 * m4 + c5 * m5
+    for k in range(n_loads):  # load_influence: N_1 - s N_0 + (s - a)+ of the loads here
         if element_at(lx[k], length, n_el) == e:
-            dm, _ = _load_influence(s, lx[k] - e * length, length, shape)
-            m -= lp[k] * dm
+            at = lx[k] - e * length
+            p0, p1, _, _ = hermite_values(at / length, length)
+            m -= lp[k] * (p1 - s * p0 + (s - at if s >= at else 0.0))
     return w, m
 
 
-@njit(cache=True, fastmath={"reassoc", "contract"})
-def _record_under(u, v, a, t, motion, rec, lx, lp, n_loads, length, sample, sampled):  # noqa: ANN001, ANN202
-    """Rail deflection and moment under each wheel and each moving load on the track, and
-    their extremes while one passes a sensor."""
-    ext, out, near, sx = rec.under_extremes, rec.under, rec.passing, rec.sensor_x
-    nw = motion.wheel_x0.shape[0]
-    for k in range(nw + motion.load_x0.shape[0]):
-        x0 = motion.wheel_x0[k] if k < nw else motion.load_x0[k - nw]
-        x = x0 + motion.speed * t
-        if k >= nw and not 0.0 <= x <= motion.track_length:
+@njit(cache=True, inline="always", fastmath={"reassoc", "contract"})
+def _record_under(u, v, a, t, motion, ops, lx, lp, n_loads, length, out, ext, sx, window, near,
+                  sample, sampled):  # noqa: ANN001, ANN202 # fmt: skip
+    """Rail deflection and moment under each wheel and each moving load on the track into
+    ``out`` (stored samples) and ``ext`` (every-step extremes), and their extremes while one
+    passes a sensor (within ``window`` of ``sx``) into ``near``."""
+    wheel_x0, load_x0, speed, end = motion.wheel_x0, motion.load_x0, motion.speed, \
+        motion.track_length  # fmt: skip
+    dofs, table, which, sup_a, sup_g = ops.dofs, ops.table, ops.which, ops.support_a, \
+        ops.support_g  # fmt: skip
+    nw = wheel_x0.shape[0]
+    for k in range(nw + load_x0.shape[0]):
+        x = (wheel_x0[k] if k < nw else load_x0[k - nw]) + speed * t
+        if k >= nw and not 0.0 <= x <= end:
             continue  # a moving load off the track: NaN samples
-        w, m = _under_point(u, v, a, rec.moving, x, lx, lp, n_loads, length, rec.shape)
+        w, m = _under_point(u, v, a, dofs, table, which, sup_a, sup_g, x, lx, lp, n_loads,
+                            length)  # fmt: skip
         ext[0, 0, k] = max(ext[0, 0, k], w)
         ext[1, 0, k] = min(ext[1, 0, k], w)
         ext[0, 1, k] = max(ext[0, 1, k], m)
@@ -365,7 +383,7 @@ def _record_under(u, v, a, t, motion, rec, lx, lp, n_loads, length, sample, samp
             out[sample, 0, k] = w
             out[sample, 1, k] = m
         for p in range(sx.shape[0]):
-            if abs(x - sx[p]) <= rec.window:
+            if abs(x - sx[p]) <= window:
                 near[0, 0, p] = max(near[0, 0, p], w)
                 near[1, 0, p] = min(near[1, 0, p], w)
                 near[0, 1, p] = max(near[0, 1, p], m)
@@ -373,13 +391,15 @@ def _record_under(u, v, a, t, motion, rec, lx, lp, n_loads, length, sample, samp
 
 
 @njit(cache=True, fastmath={"reassoc", "contract"})
-def record_moments(state, force, t, length, motion, recorder, sample, sampled):  # noqa: ANN001, ANN201
+def record_moments(state, force, t, length, motion, rec, deflection_idx, envelope, sample,
+                   sampled):  # noqa: ANN001, ANN201 # fmt: skip
     """Moments and shears from element equilibrium at the sensors and the rail deflection
     and moment under every wheel and moving load (extremes every step, stored when
-    ``sampled``) and, when ``recorder.moments.equilibrium``, the envelopes along the
-    track; ``length`` is the element length."""
+    ``sampled``) and, when ``rec.equilibrium``, the envelopes along the
+    track; ``length`` is the element length, ``rec`` the :class:`MomentRecorder`,
+    ``deflection_idx`` and ``envelope`` those of the :class:`Recorder` (the recorders are
+    separate arguments: the step loop's calls pass no more than each needs)."""
     u, v, a = state.u, state.v, state.a
-    rec = recorder.moments
     lx, lp, shape, values = rec.load_x, rec.load_p, rec.shape, rec.values
     ext_moment, out_moment = rec.extremes, rec.moments
     n_el = rec.nodes.of_element.shape[0]
@@ -392,11 +412,11 @@ def record_moments(state, force, t, length, motion, recorder, sample, sampled): 
             ext_moment[1, q, p] = min(ext_moment[1, q, p], x)
             if sampled:
                 out_moment[sample, q, p] = x
-    _record_under(u, v, a, t, motion, rec, lx, lp, n_loads, length, sample, sampled)
+    _record_under(u, v, a, t, motion, rec.moving, lx, lp, n_loads, length, rec.under,
+                  rec.under_extremes, rec.sensor_x, rec.window, rec.passing, sample, sampled)
     if rec.equilibrium:
-        _update_equilibrium_envelopes(u, v, a, recorder.deflection_idx, rec.nodes, lx, lp,
-                                      n_loads, length, recorder.envelope, rec.envelope,
-                                      rec.corrections, shape)  # fmt: skip
+        _update_equilibrium_envelopes(u, v, a, deflection_idx, rec.nodes, lx, lp, n_loads, length,
+                                      envelope, rec.envelope, rec.corrections, shape)  # fmt: skip
 
 
 @njit(cache=True)
@@ -442,7 +462,7 @@ def record_state(state, force, fsum, recorder, sample, sampled):  # noqa: ANN001
     for k in range(force.shape[0]):
         ext_force[0, k] = max(ext_force[0, k], force[k])
         ext_force[1, k] = min(ext_force[1, k], force[k])
-    if not recorder.moments.equilibrium:  # the curvature rule (output.moment_recovery)
+    if not recorder.equilibrium:  # the curvature rule (output.moment_recovery)
         _update_envelopes(u, recorder.deflection_idx, recorder.curvature_idx,
                           recorder.curvature_w, recorder.envelope)  # fmt: skip
     if sampled:

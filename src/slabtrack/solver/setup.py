@@ -99,9 +99,9 @@ def _moving_points(cfg: SimulationConfig, track: TrackModel, elements) -> Moving
     first = np.zeros(which.max() + 1, dtype=np.int64)
     first[which[::-1]] = np.arange(n_el)[::-1]  # the first element of each set
     return MovingPoints(np.where(ops.dofs < 0, track.n_dofs, ops.dofs),
-                        np.ascontiguousarray(ops.table[first]), which,
+                        np.ascontiguousarray(ops.table[first]).ravel(), which,
                         np.ascontiguousarray(ops.support_a[first]),
-                        np.ascontiguousarray(ops.support_g[first]))  # fmt: skip
+                        np.ascontiguousarray(ops.support_g[first]).ravel())  # fmt: skip
 
 
 def passing_window(cfg: SimulationConfig) -> float:
@@ -212,7 +212,7 @@ def vehicle_arguments(vehicle: VehicleModel | None, newmark: np.ndarray) -> Vehi
 
 
 def recorder(cfg: SimulationConfig, track: TrackModel, every: int, n_samples: int,
-             n_wheels: int, n_vehicle: int, n_loads: int) -> Recorder:  # fmt: skip
+             n_wheels: int, n_vehicle: int) -> Recorder:  # fmt: skip
     """The recorder of the step loop with its output arrays: samples every ``every``
     steps (NaN until computed), every-step extremes and envelopes (+-inf until then)."""
     n = track.n_dofs
@@ -236,5 +236,5 @@ def recorder(cfg: SimulationConfig, track: TrackModel, every: int, n_samples: in
         foundation_extremes=bounds[:, 0].copy(), newton_iterations=np.zeros(1, dtype=np.int64),
         soil_idx=soil, soil_k=track.soil_stiffness[soil], soil_c=track.soil_damping[soil],
         soil=np.full(n_samples if len(soil) else 0, np.nan), soil_extremes=bounds[:, 0].copy(),
-        moments=moment_recorder(cfg, track, n_samples, n_loads),
+        equilibrium=cfg.output.moment_recovery == "equilibrium",
     )  # fmt: skip
