@@ -278,3 +278,29 @@ def test_python_dash_m_slabtrack_is_the_command():
     proc = subprocess.run([sys.executable, "-m", "slabtrack", "--help"], capture_output=True,
                           text=True, env=env)  # fmt: skip
     assert proc.returncode == 0 and "run" in proc.stdout and "isolation" in proc.stdout
+
+
+def test_a_run_that_compiles_says_so(capsys, monkeypatch):
+    """The first run after an install compiles the step loop (20 s to a minute here) and
+    says so in one line on stderr; a run whose loop is in numba's cache says nothing."""
+    import slabtrack.solver.driver as driver
+    from slabtrack.cli.console import COMPILING
+
+    args = ["run", "-q", "--set", "track.length=40", "--set", "solver.duration=0.02",
+            "--set", "vehicle.start_position=2"]  # fmt: skip
+    for cached, said in ((False, 1), (True, 0)):
+        monkeypatch.setattr(driver, "compiled_and_cached", lambda cached=cached: cached)
+        code, _, err = run_cli(args, capsys, monkeypatch)
+        assert code == 0, err
+        assert err.count(COMPILING) == said, err
+
+
+def test_the_cache_probe_sees_the_compiled_loop():
+    """Once a run has compiled the step loop, numba's cache index holds it.  The probe reads
+    numba's private cache API and says True when that is gone; read here directly, so that
+    this fails when numba changes it."""
+    import slabtrack.solver.driver as driver
+
+    slabtrack.simulate(small_config(**{"solver.duration": 0.001}))
+    assert driver.run_steps._cache._cache_file._load_index()
+    assert driver.compiled_and_cached()

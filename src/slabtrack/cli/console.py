@@ -11,3 +11,18 @@ out = Console(soft_wrap=True)
 
 err = Console(stderr=True, soft_wrap=True)
 """Messages: warnings, errors, progress bars."""
+
+
+COMPILING = "compiling the solver for this machine, first run only"
+"""What a command says before a run that compiles the step loop."""
+
+
+def say_if_compiling(backend: str) -> None:
+    """One line on ``err`` before a run that will compile the step loop (the first run
+    after an install; ``solver.backend = "numba"``)."""
+    if backend != "numba":
+        return
+    from slabtrack.solver.driver import compiled_and_cached
+
+    if not compiled_and_cached():
+        err.print(COMPILING, markup=False, highlight=False)

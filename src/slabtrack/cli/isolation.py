@@ -84,6 +84,8 @@ def run_analysis(analyse, outputs, show, what: str, *, config, reference, passby
     _check_reference(reference)
     _check_outputs_folder(out_dir, outputs, force)
     started = time.perf_counter()
+    if cfg.isolation.passby if passby is None else passby:  # the pass-by runs the step loop
+        console.say_if_compiling(cfg.solver.backend)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         result = _isolation_with_progress(analyse, cfg, reference, passby, quiet,

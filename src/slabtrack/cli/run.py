@@ -121,6 +121,7 @@ def run_command(
     _check_run_outputs(cfg, out_file, plot, force)
     from slabtrack.simulate import simulate
 
+    console.say_if_compiling(cfg.solver.backend)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         result = _simulate_with_progress(simulate, cfg, quiet)

@@ -43,6 +43,7 @@ def validate_command(
         raise CliError(f"--out {out_dir}: is a file, not a folder")
     if out_dir.is_dir():  # created by the run otherwise
         _check_output(out_dir / "validation.csv", force)
+    console.say_if_compiling("numba")
     validation = _validate_with_progress(compute_validation, speeds, element_length, workers,
                                          quiet)  # fmt: skip
     paths = write_validation(validation, out_dir)

@@ -41,6 +41,17 @@ CHUNK_STEPS = 4096
 """Steps per call of the compiled loop (progress and interrupts act between calls)."""
 
 
+def compiled_and_cached() -> bool:
+    """Whether numba's on-disk cache holds the step loop compiled from this source by this
+    numba: False before the first run after an install, which compiles it (20 s to a
+    minute, once).  Reads numba's cache index (private API): True when that changes, so
+    that nothing false is said."""
+    try:
+        return bool(run_steps._cache._cache_file._load_index())
+    except Exception:  # noqa: BLE001 - numba internals
+        return True
+
+
 def newmark_constants(dt: float, beta: float = 0.25, gamma: float = 0.5) -> np.ndarray:
     """``a1..a6`` of theory §6.1 (beta, gamma in the usual notation)."""
     return np.array(
