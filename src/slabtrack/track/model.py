@@ -57,8 +57,9 @@ class TrackModel:
     soil_stiffness, soil_damping : ndarray
         g, h of the total force from the invert into the soil [N]; on a rigid invert the
         same as the force onto it.
-    stretches : tuple of (int, int, str)
-        First element, one past the last, and type of each stretch (:func:`route`).
+    stretches : tuple of Stretch
+        The stretches of the track, each with its elements and uniform configuration
+        (:func:`route`).
     """
 
     mass: sp.csr_matrix
@@ -76,7 +77,7 @@ class TrackModel:
     invert_dofs: np.ndarray | None = None
     soil_stiffness: np.ndarray | None = None
     soil_damping: np.ndarray | None = None
-    stretches: tuple[tuple[int, int, str], ...] = ()
+    stretches: tuple[Stretch, ...] = ()
 
     @property
     def is_route(self) -> bool:
@@ -472,5 +473,5 @@ def assemble_track(cfg: SimulationConfig) -> TrackModel:
         invert_dofs=index_or_none[invert],
         soil_stiffness=into[0][keep],
         soil_damping=into[1][keep],
-        stretches=tuple((s.first, s.stop, s.config.track.type) for s in stretches),
+        stretches=stretches,
     )  # fmt: skip

@@ -48,7 +48,6 @@ from slabtrack.track.model import (
     layer_coefficients,
     layers,
     layout,
-    route,
 )
 
 QUANTITIES = ("rail_moment", "slab_moment", "rail_shear", "slab_shear")
@@ -97,10 +96,10 @@ def _coupling(cfg: SimulationConfig, layer: str, shape: np.ndarray, width: int) 
     return g
 
 
-def _stretch_of(cfg: SimulationConfig) -> tuple[tuple[Stretch, ...], np.ndarray]:
+def _stretch_of(track: TrackModel) -> tuple[tuple[Stretch, ...], np.ndarray]:
     """The stretches of the track and the stretch of each element."""
-    stretches = route(cfg)
-    which = np.zeros(cfg.track.n_elements, dtype=np.int64)
+    stretches = track.stretches
+    which = np.zeros(track.n_elements, dtype=np.int64)
     for i, s in enumerate(stretches):
         which[s.first : s.stop] = i
     return stretches, which
@@ -116,7 +115,7 @@ def element_matrices(cfg: SimulationConfig, track: TrackModel) -> ElementMatrice
     m = np.zeros((n_el, width, width))
     supports: list[list[tuple[float, str, float, int]]] = [[] for _ in range(n_el)]
     unit = layer_matrix(1.0, le)
-    stretches, _ = _stretch_of(cfg)
+    stretches, _ = _stretch_of(track)
     for index, stretch in enumerate(stretches):
         part, rows = stretch.config, slice(stretch.first, stretch.stop)
         properties = beam_properties(part)
@@ -228,7 +227,7 @@ def recovery_operators(
     local = np.zeros(n)
     for p, x in enumerate(positions):
         element[p], local[p] = point_element(track, float(x))
-    stretches, stretch_of = _stretch_of(cfg)
+    stretches, stretch_of = _stretch_of(track)
     j_int, i_int = _shape_moments(local, le)
     for kind, mats in enumerate((el.stiffness, el.damping, el.mass)):
         mat = mats[element]  # (points, width, width)
@@ -411,7 +410,7 @@ def moving_point_operators(
     for kind, mats in enumerate((el.stiffness, el.damping, el.mass)):
         full[:, 0, kind] = mats[:, 1]  # M(s) = f[1] - s f[0] + ...
         full[:, 1, kind] = -mats[:, 0]
-    stretches, stretch_of = _stretch_of(cfg)
+    stretches, stretch_of = _stretch_of(track)
     for index, stretch in enumerate(stretches):
         rows = stretch_of == index
         for kind, coef, layer in _densities(stretch.config, stretch.has_slab)["rail"]:
