@@ -10,7 +10,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, uintp
 
-from slabtrack.track.elements import element_at, hermite_into, hermite_values
+from slabtrack.track.elements import element_at, hermite_into, hermite_moments, hermite_values
 
 
 class RecoveryPoints(NamedTuple):
@@ -315,13 +315,7 @@ def _under_point(u, v, a, dofs, table, which, sup_a, sup_g, x, lx, lp, n_loads, 
     n0, n1, n2, n3 = hermite_values(s / length, length)
     w = n0 * u[dofs[e, 0]] + n1 * u[dofs[e, 1]] + n2 * u[dofs[e, 2]] + n3 * u[dofs[e, 3]]
     t = which[e]
-    r = s / length
-    s2 = s * s
-    q2, q3 = s2 * r * r, s2 * r * r * r  # s^4 / l^2, s^5 / l^3
-    c2 = 0.5 * s2 - 0.25 * q2 + 0.1 * q3  # moving_terms, recovery.py
-    c3 = s2 * (s / 6.0 - r * s / 6.0 + 0.05 * r * r * s)
-    c4 = 0.25 * q2 - 0.1 * q3
-    c5 = s2 * s * (-r / 12.0 + 0.05 * r * r)
+    c2, c3, c4, c5 = hermite_moments(s, length)
     width = uintp(dofs.shape[1])  # flat unsigned offsets: no wrap-around checks (banded)
     base = uintp(t) * uintp(6 * 3) * width
     m0 = m1 = m2 = m3 = m4 = m5 = 0.0  # the rows of table on the element's u, v, a

@@ -121,6 +121,33 @@ def hermite_into(xi: float, length: float, out: np.ndarray) -> None:
     out[0], out[1], out[2], out[3] = hermite_values(xi, length)
 
 
+@njit(cache=True)
+def hermite_moments(s, length):  # noqa: ANN001, ANN201
+    """``I_q(s) = int_0^s (s - t) N_q(t) dt`` of the Hermite cubics in closed form: the
+    moment at ``s`` of a distributed force shaped like each shape function (the one
+    definition: the step loop and :mod:`slabtrack.track.recovery` call it).
+
+    Parameters
+    ----------
+    s : float
+        Local coordinate [m] in [0, l].
+    length : float
+        Element length l [m].
+
+    Returns
+    -------
+    tuple of 4 float
+        ``s^2/2 - s^4/(4 l^2) + s^5/(10 l^3)``, ``s^3/6 - s^4/(6 l) + s^5/(20 l^2)``,
+        ``s^4/(4 l^2) - s^5/(10 l^3)``, ``-s^4/(12 l) + s^5/(20 l^2)``.
+    """
+    r = s / length
+    s2 = s * s
+    q2 = s2 * r * r  # s^4 / l^2
+    q3 = q2 * r  # s^5 / l^3
+    return (0.5 * s2 - 0.25 * q2 + 0.1 * q3, s2 * s * (1.0 / 6.0 - r / 6.0 + 0.05 * r * r),
+            0.25 * q2 - 0.1 * q3, s2 * s * (-r / 12.0 + 0.05 * r * r))  # fmt: skip
+
+
 def hermite_shape(xi: float | np.ndarray, length: float) -> np.ndarray:
     """Hermite cubic shape functions at ``xi = s / l`` in [0, 1], shape ``(4, *xi.shape)``.
 

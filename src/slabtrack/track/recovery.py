@@ -35,6 +35,7 @@ from slabtrack.track.elements import (
     beam_mass,
     beam_stiffness,
     element_at,
+    hermite_moments,
     hermite_shape,
     layer_matrix,
     mesh_coordinate,
@@ -350,21 +351,7 @@ def recover(
 
 MOVING_TERMS = 6
 """Rows of :class:`MovingPointOperators` ``table``: the constant term, s, and the four
-shape-function moments I_q(s) (:func:`moving_terms`)."""
-
-
-def moving_terms(s: float, length: float) -> tuple[float, ...]:
-    """``1, s, I_1(s) .. I_4(s)`` with ``I_q(s) = int_0^s (s - t) N_q(t) dt`` of the Hermite
-    cubics in closed form: the coefficients of the rail moment at local ``s`` on the rows of
-    :class:`MovingPointOperators` ``table``."""
-    s2 = s * s
-    s4 = s2 * s2
-    s5 = s4 * s
-    l1, l2 = length, length * length
-    l3 = l2 * length
-    return (1.0, s, 0.5 * s2 - 0.25 * s4 / l2 + 0.1 * s5 / l3,
-            s2 * s / 6.0 - s4 / (6.0 * l1) + 0.05 * s5 / l2,
-            0.25 * s4 / l2 - 0.1 * s5 / l3, -s4 / (12.0 * l1) + 0.05 * s5 / l2)  # fmt: skip
+shape-function moments I_q(s) (:func:`slabtrack.track.elements.hermite_moments`)."""
 
 
 @dataclass(frozen=True)
@@ -372,9 +359,9 @@ class MovingPointOperators:
     """The rail moment at any point of any element, for the points that move (the wheels).
 
     In element ``e`` at local ``s`` the rail moment's weights on the element's u, v, a are
-    ``sum_r moving_terms(s)[r] table[which[e], r] + sum_{a_j <= s} (s - a_j)
-    support_g[which[e], j]``, the same as :func:`recovery_operators` gives at that point
-    (the loads in the element are subtracted as there).
+    ``sum_r c_r(s) table[which[e], r] + sum_{a_j <= s} (s - a_j) support_g[which[e], j]``
+    with ``c(s) = (1, s, hermite_moments(s))``, the same as :func:`recovery_operators` gives
+    at that point (the loads in the element are subtracted as there).
 
     Attributes
     ----------
@@ -436,7 +423,7 @@ def moving_point_moment(ops: MovingPointOperators, e: int, s: float, length: flo
     """The rail moment's weights (3, 8 or 12) on element ``e``'s u, v, a at local ``s``
     (loads excluded): the plain-numpy twin of the step loop's evaluation."""
     w = ops.which[e]
-    out = np.einsum("r,rkd->kd", np.asarray(moving_terms(s, length)), ops.table[w])
+    out = np.einsum("r,rkd->kd", np.array([1.0, s, *hermite_moments(s, length)]), ops.table[w])
     for a, g in zip(ops.support_a[w], ops.support_g[w], strict=True):
         if a <= s:
             out += (s - a) * g
