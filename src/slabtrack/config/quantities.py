@@ -11,6 +11,7 @@ negative offset) still load, with a :class:`ConfigDeprecationWarning`.
 from __future__ import annotations
 
 import os
+import re
 import sys
 import warnings
 from collections.abc import Callable
@@ -75,18 +76,33 @@ Force = _quantity("N")
 Angle = _quantity("rad")
 
 
+SECTION_PARTS = ("pads", "slab", "bearings")
+"""The configuration sections a ``[[track.sections]]`` entry may change."""
+
+INDEXED_KEY = re.compile(r"^(?P<name>\w+)\[(?P<index>\d+)\]$")
+"""One part of a dotted key naming an entry of a list: ``consist[1]``, ``sections[0]``."""
+
+
+def stretch_key(key: str) -> tuple[int, str] | None:
+    """``(i, "bearings.stiffness")`` for a key a route's stretch changes,
+    ``track.sections[i].bearings.stiffness``; None for any other key."""
+    parts = key.split(".")
+    match = INDEXED_KEY.match(parts[1]) if len(parts) == 4 and parts[0] == "track" else None
+    if match is None or match["name"] != "sections" or parts[2] not in SECTION_PARTS:
+        return None
+    return int(match["index"]), ".".join(parts[2:])
+
+
 def field_unit(model: type[BaseModel], key: str) -> Unit | None:
     """The :class:`Unit` of the field ``key`` (dotted, ``"bearings.stiffness"``) of
     ``model``, None for a field without a unit (a count, a name) or an unknown key."""
-    import re
     import typing
 
-    parts = key.split(".")
-    for i, part in enumerate(parts):  # a route's stretch changes the sections' own keys
-        if re.fullmatch(r"sections\[\d+\]", part) and len(parts) - i == 3:
-            return field_unit(model, ".".join(parts[i + 1:]))
+    stretch = stretch_key(key)
+    if stretch is not None:  # a route's stretch changes the sections' own keys
+        return field_unit(model, stretch[1])
     node: Any = model
-    *sections, name = [re.sub(r"\[\d+\]$", "", p) for p in parts]
+    *sections, name = [INDEXED_KEY.sub(r"\g<name>", p) for p in key.split(".")]
     for section in sections:
         field = getattr(node, "model_fields", {}).get(section)
         if field is None:

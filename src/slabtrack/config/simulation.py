@@ -11,7 +11,6 @@ from __future__ import annotations
 import difflib
 import hashlib
 import json
-import re
 from pathlib import Path
 from typing import Any
 
@@ -25,6 +24,7 @@ from slabtrack.config.base import ConfigError, _Problems, _Section
 from slabtrack.config.irregularity import IrregularityConfig
 from slabtrack.config.isolation import IsolationConfig
 from slabtrack.config.problems import _consistency_problems, _magnitude_problems, _step_problems
+from slabtrack.config.quantities import INDEXED_KEY, stretch_key
 from slabtrack.config.receiver import ReceiverConfig
 from slabtrack.config.run import OutputConfig, SolverConfig
 from slabtrack.config.track import (
@@ -175,17 +175,15 @@ def apply_updates(data: dict, updates: dict[str, Any]) -> dict:
     return data
 
 
-_INDEXED = re.compile(r"^(?P<name>\w+)\[(?P<index>\d+)\]$")
-
-
 def _set_dotted(data: dict, key: str, value: Any) -> None:
     """Set dotted ``key`` in nested ``data``: sections by name, list entries by index
     (``vehicle.consist[1].axle_load``); in a ``track.sections`` entry the keys of the
     sections it changes stay dotted (``track.sections[1].bearings.stiffness``)."""
     parts = key.split(".")
+    stretch = stretch_key(key)
     node = data
-    for i, part in enumerate(parts[:-1]):
-        match = _INDEXED.match(part)
+    for part in parts[:-1]:
+        match = INDEXED_KEY.match(part)
         if match:
             entries = node.get(match["name"])
             index = int(match["index"])
@@ -194,8 +192,8 @@ def _set_dotted(data: dict, key: str, value: Any) -> None:
                 raise ConfigError([(key, value, f"{match['name']!r} has {count} entries "
                                     f"(from 0); there is no entry {index}")])  # fmt: skip
             node = entries[index]
-            if match["name"] == "sections" and parts[i + 1] in ("pads", "slab", "bearings"):
-                node.setdefault("changes", {})[".".join(parts[i + 1:])] = value
+            if stretch is not None:  # the stretch's changes stay dotted
+                node.setdefault("changes", {})[stretch[1]] = value
                 return
             continue
         child = node.setdefault(part, {})

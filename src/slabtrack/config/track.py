@@ -12,6 +12,7 @@ from pydantic import (
 
 from slabtrack.config.base import _Problems, _Section
 from slabtrack.config.quantities import (
+    SECTION_PARTS,
     BendingStiffness,
     LayerDamping,
     LayerStiffness,
@@ -26,10 +27,6 @@ Layout = Literal["continuous", "discrete"]
 
 
 TrackType = Literal["floating_slab", "direct_fixation"]
-
-
-SECTION_PARTS = ("pads", "slab", "bearings")
-"""The configuration sections a ``[[track.sections]]`` entry may change."""
 
 
 class TrackSection(_Section):

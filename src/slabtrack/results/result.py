@@ -47,8 +47,12 @@ class Result(Outcome):
         metrics of :data:`slabtrack.results.metrics.RUN` whose variables the run has.
 
         Maxima are over every time step, not only the stored samples; a contact force
-        extreme is over every wheel.
+        extreme is over every wheel; a route adds the worst of its transitions.
         """
+        return {**self._sensor_metrics(sensor), **self._route_metrics()}
+
+    def _sensor_metrics(self, sensor: int) -> dict[str, float]:
+        """The run metrics of :data:`~slabtrack.results.metrics.RUN` at one sensor."""
         ds = self.dataset
         row = {b: ds.indexes["bound"].get_loc(b) for b in _BOUND}  # numpy rows: no xarray
         out = {}  # indexing here, which would import dask.array (start-up of `run`)
@@ -60,11 +64,15 @@ class Result(Outcome):
                 out[metric.name] = float(values[sensor])
             else:  # per wheel, or one total
                 out[metric.name] = float(values.max() if metric.bound == "max" else values.min())
-        if self.config.track.sections:
-            from slabtrack.results.transitions import worst
-
-            out.update(worst(self.transitions()))
         return out
+
+    def _route_metrics(self) -> dict[str, float]:
+        """The worst of a route's transitions (empty for a uniform track)."""
+        if not self.config.track.sections:
+            return {}
+        from slabtrack.results.transitions import worst
+
+        return worst(self.transitions())
 
     def transitions(self) -> list[dict[str, Any]]:
         """At each boundary of a route (``track.sections``): the contact force and rail
@@ -77,10 +85,9 @@ class Result(Outcome):
 
     def summary(self) -> list[dict[str, Any]]:
         """One row per sensor: the extremes an engineer looks at first (SI units)."""
-        rows = []
-        for i, x in enumerate(self.dataset.sensor.values):
-            rows.append({"sensor_x": float(x), **self.metrics(i)})
-        return rows
+        route = self._route_metrics()  # once, not per sensor
+        return [{"sensor_x": float(x), **self._sensor_metrics(i), **route}
+                for i, x in enumerate(self.dataset.sensor.values)]
 
     def to_netcdf(self, path: str | Path, *, force: bool = True) -> Path:
         """Save the dataset to NetCDF, atomically.

@@ -41,13 +41,10 @@ FIGURES = (
 """The figures of one boundary, in SI units (N, m, m/m, N/m; amplifications 1)."""
 
 
-def boundaries(cfg: Any) -> list[tuple[float, str, str]]:
-    """(position [m], type before, type after) of each change of track along the route."""
-    from slabtrack.track.model import route
-
-    stretches = route(cfg)
-    le = cfg.track.element_length
-    return [(b.first * le, a.config.track.type, b.config.track.type)
+def boundaries(stretches: tuple, length: float) -> list[tuple[float, str, str]]:
+    """(position [m], type before, type after) of each change between the ``stretches`` of
+    a route (:func:`slabtrack.track.model.route`), elements ``length`` long."""
+    return [(b.first * length, a.config.track.type, b.config.track.type)
             for a, b in zip(stretches, stretches[1:], strict=False)]  # fmt: skip
 
 
@@ -69,7 +66,9 @@ def transition_figures(ds: Any, cfg: Any) -> list[dict[str, float]]:
     a uniform track), with ``x`` [m], ``before`` and ``after`` (the types)."""
     from slabtrack.track.model import route
 
-    cuts = boundaries(cfg)
+    stretches = route(cfg)
+    le = cfg.track.element_length
+    cuts = boundaries(stretches, le)
     if not cuts:
         return []
     length = cfg.track.length
@@ -80,8 +79,6 @@ def transition_figures(ds: Any, cfg: Any) -> list[dict[str, float]]:
     gradient = np.where((x >= CHORD / 2) & (x <= length - CHORD / 2), gradient / CHORD, np.nan)
     far_x = _far(x, positions, length)
     slab = ds.slab_deflection_max.values if "slab_deflection_max" in ds else None
-    stretches = route(cfg)
-    le = cfg.track.element_length
     out = []
     for k, (xb, before, after) in enumerate(cuts):
         near_x = np.abs(x - xb) <= ZONE

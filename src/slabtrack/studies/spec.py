@@ -29,6 +29,7 @@ from typing import Any
 
 from slabtrack.config.base import ConfigError
 from slabtrack.config.files import load_config, read_toml
+from slabtrack.config.quantities import INDEXED_KEY, stretch_key
 from slabtrack.config.simulation import SimulationConfig
 from slabtrack.irregularity.kinds import GEOMETRY_KINDS
 from slabtrack.results.metrics import (
@@ -78,18 +79,14 @@ class Study:
 def _si_value(cfg: SimulationConfig, key: str) -> Any:
     """The value of dotted ``key`` in ``cfg`` (SI), list entries by index; a key a route's
     stretch changes (``track.sections[1].bearings.stiffness``) from that stretch's track."""
-    import re
-
+    stretch = stretch_key(key)
+    if stretch is not None:
+        return _si_value(cfg.section_config(stretch[0]), stretch[1])
     node: Any = cfg
-    parts = key.split(".")
-    for i, part in enumerate(parts):
-        match = re.fullmatch(r"(\w+)\[(\d+)\]", part)
-        if match is None:
-            node = getattr(node, part)
-            continue
-        if match[1] == "sections" and len(parts) - i == 3:
-            return _si_value(cfg.section_config(int(match[2])), ".".join(parts[i + 1:]))
-        node = getattr(node, match[1])[int(match[2])]
+    for part in key.split("."):
+        match = INDEXED_KEY.match(part)
+        node = getattr(node, part) if match is None else \
+            getattr(node, match["name"])[int(match["index"])]  # fmt: skip
     return node
 
 
