@@ -12,6 +12,7 @@ import xarray as xr
 from slabtrack._version import __version__
 from slabtrack.solver.driver import RawRun
 from slabtrack.status import STATUS, Code
+from slabtrack.track.elements import NODE_TOLERANCE
 
 _BOUND = ["max", "min"]
 
@@ -62,14 +63,16 @@ def _moment_histories(raw: RawRun) -> dict[str, xr.Variable]:
     return out
 
 
+_UNDER = (("rail_deflection", "m", "rail deflection (positive down)"),
+          ("rail_moment", "N m", "rail bending moment (sagging +), from element equilibrium"))
+"""What the step loop records under the wheels, in the order of ``RawRun.under``."""
+
+
 def _under_points(raw: RawRun, dim: str) -> dict[str, xr.Variable]:
     """Rail deflection and rail moment under each wheel (``dim`` "wheel") or moving load
     ("load"): sampled histories and every-step extremes."""
     out = {}
-    for q, (name, units, what) in enumerate((
-        ("rail_deflection", "m", "rail deflection (positive down)"),
-        ("rail_moment", "N m", "rail bending moment (sagging +), from element equilibrium"),
-    )):  # fmt: skip
+    for q, (name, units, what) in enumerate(_UNDER):
         key, where = f"{name}_under_{dim}", f"{what} under each {dim}"
         out[key] = labelled(("time", dim), raw.under[:, q], units, where)
         out[f"{key}_range"] = labelled(("bound", dim), raw.under_extremes[:, q], units,
@@ -89,11 +92,8 @@ def _passing(raw: RawRun, what: str) -> dict[str, xr.Variable]:
     return {
         f"{name}_passing_range": labelled(("bound", "sensor"), passing[:, q], units,
                                           _range_name(f"{what_q} {near}"))
-        for q, (name, units, what_q) in enumerate((
-            ("rail_deflection", "m", "rail deflection (positive down)"),
-            ("rail_moment", "N m", "rail bending moment (sagging +, element equilibrium)"),
-        ))
-    }  # fmt: skip
+        for q, (name, units, what_q) in enumerate(_UNDER)
+    }
 
 
 def _onto_invert(track) -> str:  # noqa: ANN001
@@ -110,8 +110,8 @@ def slab_at(track, x: np.ndarray) -> np.ndarray:  # noqa: ANN001
     node, one of the two elements meeting there does (a slab's end)."""
     le, n_el, has = track.element_length, track.n_elements, track.element_has_slab
     q = np.asarray(x, dtype=float) / le
-    right = np.clip(np.floor(q + 1e-9).astype(int), 0, n_el - 1)
-    left = np.clip(np.ceil(q - 1e-9).astype(int) - 1, 0, n_el - 1)
+    right = np.clip(np.floor(q + NODE_TOLERANCE).astype(int), 0, n_el - 1)
+    left = np.clip(np.ceil(q - NODE_TOLERANCE).astype(int) - 1, 0, n_el - 1)
     return has[right] | has[left]
 
 
