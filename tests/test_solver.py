@@ -9,14 +9,18 @@ import slabtrack
 from slabtrack.solver.banded import (
     back_substitution,
     bandwidth,
+    cholesky_lower_rows,
     cholesky_rows,
     forward_substitution,
     forward_substitution_decaying,
-    forward_substitution_matvec,
-    full_band,
 )
 from slabtrack.solver.driver import Simulation, newmark_constants
-from slabtrack.solver.kernel import back_substitution_update
+from slabtrack.solver.grouped import (
+    back_grouped_update,
+    forward_grouped,
+    grouped_band,
+    padded_size,
+)
 from slabtrack.track import assemble_track
 
 from .conftest import COARSE_ROUGH, expect_physics_warnings, small_config
@@ -70,52 +74,82 @@ def test_banded_cholesky_substitutions_match_scipy(kernel):
     np.testing.assert_allclose(e, full, rtol=0, atol=1e-15 * np.abs(full).max())
 
 
-def test_fused_sweeps_match_their_plain_parts():
-    """The step loop's fused sweeps do what the plain routines do in sequence:
-    forward substitution of (M x + C y + extra), and back substitution followed by
-    the Newmark update (to rounding, 1e-13 of each vector's size)."""
-    cfg = small_config(**{"slab.segment_length": 6.0, "track.length": 36.0})
-    track = assemble_track(cfg)
-    nm = newmark_constants(1e-4)
-    a = track.stiffness + nm[0] * track.mass + nm[1] * track.damping
-    bw = bandwidth(a)
-    factor = cholesky_rows(a, bw)
-    m_full, c_full = full_band(track.mass, bw), full_band(track.damping, bw)
-    n = a.shape[0]
-    rng = np.random.default_rng(3)
-    x, y, extra = (np.append(rng.standard_normal(n), 0.0) for _ in range(3))
-    fused = np.zeros(n + 1)
-    forward_substitution_matvec(factor, m_full, x, c_full, y, extra, fused)
-    plain = np.zeros(n + 1)
-    plain[:n] = track.mass @ x[:n] + track.damping @ y[:n] + extra[:n]  # scipy, not the band
-    forward_substitution(factor, plain, plain, 0)
-    np.testing.assert_allclose(fused[:n], plain[:n], rtol=0, atol=1e-13 * np.abs(plain).max())
+GROUPED_TRACKS = {
+    # floating slab, 4 DOFs a node, n = 404 (the groups fall on the nodes)
+    "slab": {"slab.segment_length": 6.0, "track.length": 36.0},
+    # discrete pads and bearings: the groups' blocks differ along the track
+    "discrete": {"track.length": 36.0, "pads.layout": "discrete",
+                 "bearings.layout": "discrete"},  # fmt: skip
+    # a beam invert: 6 DOFs a node, bandwidth 11, the groups straddle the nodes
+    "beam-invert": {"track.length": 30.0, "invert.type": "beam"},
+    # direct fixation: 2 DOFs a node, bandwidth 3
+    "direct-fixation": {"track.length": 30.0, "track.type": "direct_fixation"},
+}
 
-    u, v, acc = (np.append(rng.standard_normal(n), 0.0) for _ in range(3))
-    z = np.append(rng.standard_normal(n), 0.0)
-    found_k, found_c = (
-        np.append(track.foundation_stiffness, 0),
-        np.append(track.foundation_damping, 0),
-    )
-    du_ref = np.zeros(n + 1)
-    back_substitution(factor, z, du_ref)
-    a_ref = nm[0] * du_ref - nm[2] * v - nm[3] * acc
-    v_ref = nm[1] * du_ref - nm[4] * v - nm[5] * acc
-    u_ref = u + du_ref
-    ut, vt, du = np.zeros(n + 1), np.zeros(n + 1), np.zeros(n + 1)
-    biggest, fsum = back_substitution_update(
-        factor, z, du, u, v, acc, ut, vt, found_k, found_c, nm
-    )
-    for got, ref in (
-        (du, du_ref),
-        (u, u_ref),
-        (v, v_ref),
-        (acc, a_ref),
-        (ut, nm[2] * v_ref + (1 + nm[3]) * a_ref),
-    ):
-        np.testing.assert_allclose(got[:n], ref[:n], rtol=0, atol=1e-13 * np.abs(ref).max())
-    assert biggest == pytest.approx(np.abs(u_ref[:n]).max(), rel=1e-13)
-    assert fsum == pytest.approx(found_k @ u_ref + found_c @ v_ref, rel=1e-12)
+
+@pytest.mark.parametrize("kernel", ["compiled", "python"])
+@pytest.mark.parametrize("name", sorted(GROUPED_TRACKS))
+def test_grouped_solves_match_their_plain_parts(name, kernel):
+    """The step loop's grouped sweeps do what the plain routines do: the forward sweep is
+    L^-1 (A v + B a + loads) with scipy's sparse products and the row substitution, the
+    back sweep the row back substitution followed by the Newmark update (to rounding:
+    1e-13 of each vector's size); the padding slots stay zero."""
+    track = assemble_track(small_config(**GROUPED_TRACKS[name]))
+    nm = newmark_constants(1e-4)
+    keff = track.stiffness + nm[0] * track.mass + nm[1] * track.damping
+    bw = bandwidth(keff)
+    on_v = nm[2] * track.mass + (1 + nm[4]) * track.damping
+    on_a = (1 + nm[3]) * track.mass + nm[5] * track.damping
+    rows = cholesky_lower_rows(keff, bw)
+    factor = cholesky_rows(keff, bw)
+    band = grouped_band(rows, on_v, on_a, track.foundation_stiffness, track.foundation_damping)
+    n, size = keff.shape[0], padded_size(keff.shape[0])
+    assert size % 4 == 0 and size > n
+    fwd = forward_grouped if kernel == "compiled" else forward_grouped.py_func
+    back = back_grouped_update if kernel == "compiled" else back_grouped_update.py_func
+
+    rng = np.random.default_rng(3)
+    v, a, loads = (np.zeros(size) for _ in range(3))
+    for x in (v, a, loads):
+        x[:n] = rng.standard_normal(n)
+    z = np.full(size, np.nan)  # whatever was there is overwritten
+    fwd(band, v, a, loads, z)
+    plain = on_v @ v[:n] + on_a @ a[:n] + loads[:n]
+    forward_substitution(factor, plain, plain, 0)
+    np.testing.assert_allclose(z[:n], plain, rtol=0, atol=1e-13 * np.abs(plain).max())
+    assert np.all(z[n:] == 0.0)
+
+    u = np.zeros(size)
+    u[:n] = rng.standard_normal(n)
+    du_ref = np.zeros(n)
+    back_substitution(factor, z[:n].copy(), du_ref)
+    a_ref = nm[0] * du_ref - nm[2] * v[:n] - nm[3] * a[:n]
+    v_ref = nm[1] * du_ref - nm[4] * v[:n] - nm[5] * a[:n]
+    u_ref = u[:n] + du_ref
+    biggest, fsum = back(band, z, u, v, a, nm)
+    for got, ref in ((z, du_ref), (u, u_ref), (v, v_ref), (a, a_ref)):
+        np.testing.assert_allclose(got[:n], ref, rtol=0, atol=1e-13 * np.abs(ref).max())
+        assert np.all(got[n:] == 0.0)
+    assert biggest == pytest.approx(np.abs(u_ref).max(), rel=1e-13)
+    force = track.foundation_stiffness @ u_ref + track.foundation_damping @ v_ref
+    assert fsum == pytest.approx(force, rel=1e-12, abs=1e-12 * np.abs(
+        track.foundation_stiffness).max() * np.abs(u_ref).max())  # fmt: skip
+
+
+def test_grouped_tables_do_not_grow_with_the_track():
+    """Along a uniform track the groups repeat to the last bit: the same few kinds of
+    blocks serve a 40 m and a 400 m track (the tables stay in cache)."""
+    counts = []
+    for length in (40.0, 400.0):
+        track = assemble_track(small_config(**{"track.length": length}))
+        nm = newmark_constants(1e-4)
+        keff = track.stiffness + nm[0] * track.mass + nm[1] * track.damping
+        band = grouped_band(cholesky_lower_rows(keff, bandwidth(keff)), track.mass,
+                            track.damping, track.foundation_stiffness,
+                            track.foundation_damping)  # fmt: skip
+        assert band.kind.shape[0] == padded_size(keff.shape[0]) // 4
+        counts.append(band.panel_v.shape[0])
+    assert counts[0] == counts[1] < 20
 
 
 def test_decaying_forward_substitution_is_exact_to_rounding():

@@ -2,7 +2,9 @@
 
 The effective track matrix ``K + a1 M + a2 C`` is symmetric positive definite
 and banded; it is factorised once by LAPACK (``scipy.linalg.cholesky_banded``)
-and every step reuses the factor through the compiled substitutions below.
+and the step loop reuses it through the grouped solves of :mod:`slabtrack.solver.grouped`.
+The row substitutions here solve for a wheel's influence vector (a point load, which
+decays within a few hundred rows) and serve the tests as the plain reference.
 
 Row storage used throughout: ``rows[i, k] = A[i, i - k]`` for ``k = 0..bw``
 (the lower band, one matrix row per array row, contiguous in memory).  The
@@ -12,8 +14,7 @@ Cholesky factor ``A = L L^T`` is kept as two unit-diagonal row arrays,
 ``1 / L[i, i]`` in column 0: every row of either substitution is then
 ``x_i = b_i / L_ii - sum_k f[i, k] x_(i -+ k)``, one fused multiply-add per row on
 the chain from one row to the next instead of a multiply-add and a multiply.
-The matrix-vector product uses the full band, ``full[i, bw + k] = A[i, i + k]``
-for ``k = -bw..bw``.
+Both halves of a band are ``full[i, bw + k] = A[i, i + k]`` for ``k = -bw..bw``.
 
 The compiled loops may reassociate sums (``fastmath`` with ``reassoc`` and
 ``contract`` only: NaN and infinity keep their IEEE meaning, so divergence is
@@ -25,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg
 import scipy.sparse as sp
-from numba import njit, uintp
+from numba import njit
 
 
 def bandwidth(matrix: sp.spmatrix) -> int:
@@ -53,9 +54,10 @@ def full_band(matrix: sp.spmatrix, bw: int) -> np.ndarray:
     return full
 
 
-def cholesky_rows(matrix: sp.spmatrix, bw: int) -> np.ndarray:
-    """Cholesky factor L (A = L L^T) of a banded SPD matrix as the two unit-diagonal
-    row arrays of the substitutions, shape (2, n, bw + 1) (see the module notes).
+def cholesky_lower_rows(matrix: sp.spmatrix, bw: int) -> np.ndarray:
+    """Cholesky factor L (A = L L^T) of a banded SPD matrix by LAPACK
+    (``scipy.linalg.cholesky_banded``), in row storage: ``[i, k] = L[i, i - k]``,
+    shape (n, bw + 1).
 
     Raises
     ------
@@ -68,13 +70,35 @@ def cholesky_rows(matrix: sp.spmatrix, bw: int) -> np.ndarray:
     for k in range(bw + 1):
         lower[k, : n - k] = rows[k:, k]
     factor = scipy.linalg.cholesky_banded(lower, lower=True, check_finite=True)
-    diag = factor[0]
-    out = np.zeros((2, n, bw + 1))
-    out[:, :, 0] = 1.0 / diag
-    for k in range(1, bw + 1):
-        out[0, k:, k] = factor[k, : n - k] / diag[k:]  # L[i, i-k] / L[i, i]
-        out[1, : n - k, k] = factor[k, : n - k] / diag[: n - k]  # L[i+k, i] / L[i, i]
+    out = np.zeros((n, bw + 1))
+    for k in range(bw + 1):
+        out[k:, k] = factor[k, : n - k]
     return out
+
+
+def substitution_rows(lower_rows: np.ndarray) -> np.ndarray:
+    """The two unit-diagonal row arrays of the substitutions (see the module notes),
+    shape (2, n, bw + 1), from the factor's rows :func:`cholesky_lower_rows`."""
+    n, width = lower_rows.shape
+    diag = lower_rows[:, 0]
+    out = np.zeros((2, n, width))
+    out[:, :, 0] = 1.0 / diag
+    for k in range(1, width):
+        out[0, k:, k] = lower_rows[k:, k] / diag[k:]  # L[i, i-k] / L[i, i]
+        out[1, : n - k, k] = lower_rows[k:, k] / diag[: n - k]  # L[i+k, i] / L[i, i]
+    return out
+
+
+def cholesky_rows(matrix: sp.spmatrix, bw: int) -> np.ndarray:
+    """Cholesky factor L (A = L L^T) of a banded SPD matrix as the two unit-diagonal
+    row arrays of the substitutions, shape (2, n, bw + 1) (see the module notes).
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        When the matrix is not positive definite.
+    """
+    return substitution_rows(cholesky_lower_rows(matrix, bw))
 
 
 _FAST = {"reassoc", "contract"}
@@ -185,51 +209,3 @@ def back_substitution(factor: np.ndarray, y: np.ndarray, x: np.ndarray) -> None:
         for k in range(2, width):
             acc += up[i, k] * x[i + k]
         x[i] = (y[i] * up[i, 0] - acc) - up[i, 1] * x[i + 1]
-
-
-@njit(cache=True, fastmath=_FAST)
-def forward_substitution_matvec(
-    factor: np.ndarray,
-    a_full: np.ndarray,
-    x: np.ndarray,
-    b_full: np.ndarray,
-    y: np.ndarray,
-    extra: np.ndarray,
-    z: np.ndarray,
-) -> None:
-    """``z = L^-1 (A x + B y + extra)`` in one sweep.
-
-    Each row's product terms do not depend on the substitution's chain of
-    results, so the processor overlaps them with it: the matrix-vector product
-    comes almost free next to the latency-bound substitution.  Entries below
-    :data:`UNDERFLOW` are set to zero.
-    """
-    low = factor[0]
-    n, width = low.shape
-    full = a_full.shape[1]
-    bw = (full - 1) // 2
-    # Interior rows index flat views with unsigned integers: numba then drops the
-    # negative-index wrap-around that turned every load into a gather (measured
-    # 25 % faster).  Writing the row out here rather than in a helper, and not
-    # slicing it into views, also matters: either made this loop 2-4 times slower.
-    a_flat, b_flat, f_flat = a_full.reshape(-1), b_full.reshape(-1), low.reshape(-1)
-    for i in range(n):
-        o = i - bw
-        s = extra[i]
-        if bw <= i < n - bw:
-            ou, row = uintp(o), uintp(i * full)
-            for k in range(uintp(full)):
-                s += a_flat[row + k] * x[ou + k] + b_flat[row + k] * y[ou + k]
-        else:
-            for k in range(max(0, -o), min(full, n - o)):
-                s += a_full[i, k] * x[o + k] + b_full[i, k] * y[o + k]
-        s *= low[i, 0]
-        if i >= width - 1:
-            iu, row, acc = uintp(i), uintp(i * width), 0.0
-            for k in range(uintp(2), uintp(width)):
-                acc += f_flat[row + k] * z[iu - k]
-            s = (s - acc) - low[i, 1] * z[i - 1]
-        else:
-            for k in range(1, i + 1):
-                s -= low[i, k] * z[i - k]
-        z[i] = s if abs(s) >= UNDERFLOW else 0.0

@@ -17,7 +17,8 @@ import numpy as np
 from slabtrack.config.simulation import SimulationConfig
 from slabtrack.contact import axle_coefficient
 from slabtrack.irregularity.profiles import irregularity_profile, profile_on_grid
-from slabtrack.solver.banded import UNDERFLOW, bandwidth, cholesky_rows
+from slabtrack.solver.banded import UNDERFLOW, bandwidth
+from slabtrack.solver.grouped import padded_size
 from slabtrack.solver.kernel import (
     Contact,
     Motion,
@@ -130,8 +131,10 @@ class Simulation:
         self.coefficient = axle_coefficient(cfg.contact)
         self.static = static = self._static_at(0.0)
         n = track.n_dofs
-        self.u = np.append(static.track, 0.0)
-        self.v, self.a = np.zeros(n + 1), np.zeros(n + 1)
+        size = padded_size(n)  # trailing slots that stay zero (solver.grouped)
+        self.u = np.zeros(size)
+        self.u[:n] = static.track
+        self.v, self.a = np.zeros(size), np.zeros(size)
         self.zd = self._quasi_static_velocity(n)
         for x in (self.u, self.v, self.a):  # no subnormal numbers (see banded.UNDERFLOW)
             x[np.abs(x) < UNDERFLOW] = 0.0
@@ -146,8 +149,7 @@ class Simulation:
         self.n_steps = int(np.floor(cfg.duration / dt + 1e-9))
         self.every = max(1, round(cfg.sample_interval / dt))
         self.kernel = run_steps if cfg.solver.backend == "numba" else run_steps.py_func
-        self.track_args = track_arguments(track, dt, nm, cholesky_rows(keff, bw), bw,
-                                          cfg.solver.displacement_limit)  # fmt: skip
+        self.track_args = track_arguments(track, dt, nm, keff, bw, cfg.solver.displacement_limit)
         self.motion = Motion(
             speed=cfg.vehicle.speed, wheel_x0=self.wheel_x0, load_x0=self.load_x0,
             load_p=self.loads, load_omega=2 * np.pi * cfg.vehicle.load_frequency,

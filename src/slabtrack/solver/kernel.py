@@ -2,8 +2,9 @@
 
 One step from t_n to t_{n+1}:
 
-1. Track free response: ``Keff u = R`` with ``R = M u~ + C v~ + loads``.  With
-   the factor ``Keff = L L^T`` only the forward half is done: ``z = L^-1 R``.
+1. Track free response: ``Keff du = R`` with ``R = A v + B a + loads`` (the incremental
+   Newmark right-hand side, :mod:`slabtrack.solver.grouped`).  With the factor
+   ``Keff = L L^T`` only the forward half is done: ``z = L^-1 R``.
 2. For each wheel k at x_k(t_{n+1}): ``y_k = L^-1 N_k^T`` (forward substitution
    from the wheel's first DOF).  Then rail deflection under wheel j is
    ``w_j = y_j . z + sum_k (y_j . y_k) F_k``: the compliance ``G = Y^T Y`` is
@@ -13,8 +14,9 @@ One step from t_n to t_{n+1}:
 4. Hertz: ``delta = delta0 - (G + H) f(delta)``, solved by Newton on delta.
 5. Track: ``u = L^-T (z + sum_k y_k F_k)``; vehicle likewise; Newmark update.
 
-All state vectors of the track have one extra trailing slot that stays zero:
-constrained DOFs point there, so the loops need no branches.
+All state vectors of the track have trailing slots that stay zero (from ``n`` to
+:func:`~slabtrack.solver.grouped.padded_size`): constrained DOFs point at slot ``n``, so
+the loops need no branches, and the grouped solves take whole groups of rows.
 
 The same function runs interpreted (``run_steps.py_func``) as the plain-Python
 twin that the tests compare against the compiled one.
@@ -26,14 +28,11 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit, uintp
+from numba import njit
 
 from slabtrack.contact import contact_force, contact_stiffness
-from slabtrack.solver.banded import (
-    UNDERFLOW,
-    forward_substitution_decaying,
-    forward_substitution_matvec,
-)
+from slabtrack.solver.banded import forward_substitution_decaying
+from slabtrack.solver.grouped import GROUP, back_grouped_update, forward_grouped
 from slabtrack.solver.recording import record_moments, record_state
 from slabtrack.status import Code
 from slabtrack.track.elements import BEAM_DOFS, element_at, hermite_into
@@ -59,11 +58,11 @@ class Track(NamedTuple):
     newmark: np.ndarray
     """Newmark constants ``a1 .. a6`` (:func:`slabtrack.solver.driver.newmark_constants`)."""
     factor: np.ndarray
-    """Rows of the banded Cholesky factor of ``Keff`` (:mod:`slabtrack.solver.banded`)."""
-    mass: np.ndarray
-    """M as a full band (the same layout as ``factor``)."""
-    damping: np.ndarray
-    """C as a full band."""
+    """Rows of the banded Cholesky factor of ``Keff`` (:mod:`slabtrack.solver.banded`), for
+    the wheels' influence vectors."""
+    band: object
+    """The grouped blocks of the step's solves and of ``A v + B a``
+    (:class:`slabtrack.solver.grouped.GroupedBand`)."""
     rail_el: np.ndarray
     """Rail DOFs (w_i, theta_i, w_j, theta_j) of each element, (n_elements, 4)."""
     element_length: float
@@ -236,49 +235,6 @@ def _foundation_force(u, v, found_k, found_c, n):  # noqa: ANN001, ANN202
     return s
 
 
-@njit(cache=True, fastmath={"reassoc", "contract"})
-def back_substitution_update(factor, z, du, u, v, a, ut, vt, found_k, found_c, nm):  # noqa: ANN001, ANN201
-    """``du = L^-T z`` and, row by row as each ``du[i]`` is known, the Newmark update
-    of u, v, a, the next step's M and C multiplicands ut, vt, and the foundation
-    force (the update overlaps the latency-bound substitution).  Increments and
-    states below :data:`~slabtrack.solver.banded.UNDERFLOW` are set to zero.
-
-    Returns (max |u|, foundation force); the force is NaN if any state is.
-    """
-    a1, a2, a3, a4, a5, a6 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
-    up = factor[1]
-    n, width = up.shape
-    biggest = 0.0
-    fsum = 0.0
-    f_flat, w = up.reshape(-1), uintp(width)
-    for i in range(n - 1, -1, -1):
-        s = z[i] * up[i, 0]
-        if i < n - width + 1:  # unsigned flat indices: no wrap-around (see banded)
-            iu, acc = uintp(i), 0.0
-            for k in range(uintp(2), w):
-                acc += f_flat[iu * w + k] * du[iu + k]
-            s = (s - acc) - up[i, 1] * du[i + 1]
-        else:
-            for k in range(1, n - i):
-                s -= up[i, k] * du[i + k]
-        d = s if abs(s) >= UNDERFLOW else 0.0
-        du[i] = d
-        anew = a1 * d - a3 * v[i] - a4 * a[i]
-        vnew = a2 * d - a5 * v[i] - a6 * a[i]
-        unew = u[i] + d
-        anew = anew if abs(anew) >= UNDERFLOW else 0.0
-        vnew = vnew if abs(vnew) >= UNDERFLOW else 0.0
-        unew = unew if abs(unew) >= UNDERFLOW else 0.0
-        u[i] = unew
-        v[i] = vnew
-        a[i] = anew
-        ut[i] = a3 * vnew + (1.0 + a4) * anew
-        vt[i] = (1.0 + a5) * vnew + a6 * anew
-        biggest = max(biggest, abs(unew))
-        fsum += found_k[i] * unew + found_c[i] * vnew
-    return biggest, fsum
-
-
 @njit(cache=True)
 def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recorder, moments):  # noqa: ANN001, ANN201, E501
     """Advance the coupled system ``n_steps`` steps from global step ``first_step``.
@@ -293,7 +249,7 @@ def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recor
     EXPLODED (a displacement beyond ``track.limit``).
     """
     dt, nm, factor, limit = track.dt, track.newmark, track.factor, track.limit
-    m_full, c_full, rail_el = track.mass, track.damping, track.rail_el
+    band, rail_el = track.band, track.rail_el
     length = track.element_length
     found_k, found_c = track.foundation_k, track.foundation_c
     u, v, a, z, zd, zdd = state
@@ -307,17 +263,15 @@ def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recor
     deflection_idx, envelope = recorder.deflection_idx, recorder.envelope
     a1, a2, a3, a4, a5, a6 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
     n = factor.shape[1]
+    size = band.kind.shape[0] * GROUP  # the state vectors' length
     n_el = rail_el.shape[0]
     nw = wheel_x0.shape[0]
     nd = veh_m.shape[1]  # DOFs of one vehicle
     nwv = wheel_local.shape[0]  # wheelsets of one vehicle
     n_veh = z.shape[0] // nd
-    ut = np.empty(n + 1)
-    vt = np.empty(n + 1)
-    rhs = np.zeros(n + 1)
-    extra = np.zeros(n + 1)
+    rhs = np.zeros(size)
+    extra = np.zeros(size)
     touched = np.zeros(2 * load_x0.shape[0] + nw, dtype=np.int64)
-    unew = np.zeros(n + 1)
     ys = np.zeros((nw, n + 1))
     starts = np.zeros(nw, dtype=np.int64)
     ends = np.zeros(nw, dtype=np.int64)
@@ -339,15 +293,10 @@ def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recor
         record_state(state, force, fsum, recorder, 0, True)
         record_moments(state, force, 0.0, length, motion, moments, deflection_idx, envelope, 0,
                        True)  # fmt: skip
-    for i in range(n):
-        ut[i] = a3 * v[i] + (1.0 + a4) * a[i]
-        vt[i] = (1.0 + a5) * v[i] + a6 * a[i]
-    ut[n] = 0.0
-    vt[n] = 0.0
     for step in range(first_step, first_step + n_steps):
         t = (step + 1) * dt
         local = step - first_step
-        # 1. track free increment (incremental form: Keff du = dF + M(..) + C(..)), forward half
+        # 1. track free increment (incremental form: Keff du = dF + A v + B a), forward half
         amp_new = math.cos(load_omega * t)
         amp_old = math.cos(load_omega * (t - dt))
         n_touched = 0
@@ -363,7 +312,7 @@ def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recor
             touched[n_touched] = _add_point_force(extra, x, -force[k], length, rail_el, shape)
             n_touched += 1
         extra[n] = 0.0
-        forward_substitution_matvec(factor, m_full, ut, c_full, vt, extra, rhs)
+        forward_grouped(band, v, a, extra, rhs)
         for j in range(n_touched):  # the load terms are sparse: clear them again
             for q in range(BEAM_DOFS):
                 extra[rail_el[touched[j], q]] = 0.0
@@ -429,8 +378,7 @@ def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recor
             if fk != 0.0:
                 for i in range(starts[k], ends[k]):
                     rhs[i] += fk * ys[k, i]
-        biggest, fsum = back_substitution_update(factor, rhs, unew, u, v, a, ut, vt, found_k,
-                                                 found_c, nm)  # fmt: skip
+        biggest, fsum = back_grouped_update(band, rhs, u, v, a, nm)
         for b in range(n_veh):
             o = nd * b
             for i in range(nd):

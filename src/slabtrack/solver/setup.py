@@ -9,9 +9,11 @@ the recorders and their output arrays.
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 
 from slabtrack.config.simulation import SimulationConfig
-from slabtrack.solver.banded import full_band
+from slabtrack.solver.banded import cholesky_lower_rows, substitution_rows
+from slabtrack.solver.grouped import grouped_band
 from slabtrack.solver.kernel import Track, Vehicle
 from slabtrack.solver.recording import (
     MomentRecorder,
@@ -176,15 +178,26 @@ def moment_recorder(cfg: SimulationConfig, track: TrackModel, n_samples: int, n_
 
 
 
-def track_arguments(track: TrackModel, dt: float, newmark: np.ndarray, factor: np.ndarray,
+def track_arguments(track: TrackModel, dt: float, newmark: np.ndarray, keff: sp.spmatrix,
                     bw: int, limit: float) -> Track:  # fmt: skip
-    """The track of the step loop: the factorised effective matrix, the band mass and
-    damping, the rail elements' DOFs and the foundation rows, constrained DOFs pointing at
-    the spare slot ``n_dofs``."""
+    """The track of the step loop: the effective matrix ``keff`` factorised (its rows for
+    the wheels, its grouped blocks with those of ``A v + B a`` for the step's solves), the
+    rail elements' DOFs and the foundation rows, constrained DOFs pointing at the spare slot
+    ``n_dofs``.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        When ``keff`` is not positive definite.
+    """
     n = track.n_dofs
+    a3, a4, a5, a6 = newmark[2:6]
+    factor_rows = cholesky_lower_rows(keff, bw)
+    band = grouped_band(factor_rows, a3 * track.mass + (1.0 + a5) * track.damping,
+                        (1.0 + a4) * track.mass + a6 * track.damping,
+                        track.foundation_stiffness, track.foundation_damping)  # fmt: skip
     return Track(
-        dt=dt, newmark=newmark, factor=factor,
-        mass=full_band(track.mass, bw), damping=full_band(track.damping, bw),
+        dt=dt, newmark=newmark, factor=substitution_rows(factor_rows), band=band,
         rail_el=np.where(track.rail_element_dofs < 0, n, track.rail_element_dofs),
         element_length=track.element_length,
         foundation_k=np.append(track.foundation_stiffness, 0.0),
