@@ -9,7 +9,9 @@ asserted: the figures go in the README's Performance section.
    dt = 1e-4 s, 150 m/s, by slabtrack and by the same discrete model in
    OpenSeesPy (``benchmarks/opensees_twin.py``; skipped when openseespy does not
    import);
-3. scaling: time per step against DOFs (track length 50 .. 2000 m) and against
+3. scaling: time per step against DOFs (track length 50 .. 2000 m), each beside the
+   machine's reference (``benchmarks/reference_loop.py``: a naive compiled band
+   product and two substitutions of the same size), and against
    the number of vehicles (1 .. 8) -- run before (2), since numba code in a
    process that has loaded OpenSeesPy runs about 2x slower;
    and a route (``fst-ends``) against the uniform floating slab of the same length;
@@ -49,6 +51,9 @@ import slabtrack
 from slabtrack.solver.driver import Simulation
 
 HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+import reference_loop  # noqa: E402
+
 RESULTS = HERE / "results"
 
 
@@ -86,7 +91,6 @@ def base_case(repeats: int) -> dict:
 
 def opensees_comparison(repeats: int) -> dict:
     try:
-        sys.path.insert(0, str(HERE))
         import opensees_twin
     except Exception as exc:  # noqa: BLE001 - optional dependency
         return {"skipped": f"{type(exc).__name__}: {exc}"}
@@ -145,9 +149,14 @@ def scaling(quick: bool, repeats: int) -> dict:
             }  # fmt: skip
         )
         t, n, sim = _median_advance(cfg, repeats)
-        out_len.append({"track_length": length, "dofs": sim.track.n_dofs,
+        dofs = sim.track.n_dofs
+        per_dof = 1e9 * t / n / dofs
+        reference = reference_loop.nanoseconds_per_dof_step(dofs, repeats=repeats)
+        out_len.append({"track_length": length, "dofs": dofs,
                         "microseconds_per_step": 1e6 * t / n,
-                        "nanoseconds_per_dof_step": 1e9 * t / n / sim.track.n_dofs})  # fmt: skip
+                        "nanoseconds_per_dof_step": per_dof,
+                        "reference_loop_nanoseconds_per_dof_step": reference,
+                        "over_reference_loop": per_dof / reference})  # fmt: skip
     out_veh = []
     for count in [1, 2, 4, 8]:
         cfg = slabtrack.load_config(preset="paper").with_updates(

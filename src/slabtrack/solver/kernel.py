@@ -290,9 +290,12 @@ def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recor
         force[k] = contact_force(delta[k], coef)
     if first_step == 0:
         fsum = _foundation_force(u, v, found_k, found_c, n)
-        record_state(state, force, fsum, recorder, 0, True)
-        record_moments(state, force, 0.0, length, motion, moments, deflection_idx, envelope, 0,
-                       True)  # fmt: skip
+        # the same argument types as in the loop below (variables, not literals: numba
+        # would compile a second copy of each recorder for the literal 0 and True)
+        first, stored = first_step, first_step == 0
+        record_state(state, force, fsum, recorder, first, stored)
+        record_moments(state, force, first * dt, length, motion, moments, deflection_idx,
+                       envelope, first, stored)  # fmt: skip
     for step in range(first_step, first_step + n_steps):
         t = (step + 1) * dt
         local = step - first_step
