@@ -520,3 +520,20 @@ def test_which_side_of_a_node_a_wheel_is_rounded_to_moves_nothing_beyond_roundin
                                    atol=1e-9 * np.abs(ref.moments).max())  # fmt: skip
         np.testing.assert_allclose(other.probes[:, 0], ref.probes[:, 0], rtol=0,
                                    atol=1e-9 * np.abs(ref.probes[:, 0]).max())  # fmt: skip
+
+
+def test_without_envelopes_the_run_is_the_same_bit_for_bit():
+    """``output.envelopes = false`` (the isolation pass-bys) skips the envelopes along the
+    track: they are NaN, and every other variable equals the full run's exactly."""
+    cfg = small_config()
+    full = slabtrack.simulate(cfg).dataset
+    bare = slabtrack.simulate(cfg.with_updates({"output.envelopes": False})).dataset
+    envelopes = {f"{layer}_{quantity}_{side}" for layer in ("rail", "slab")
+                 for quantity in ("deflection", "moment") for side in ("max", "min")}  # fmt: skip
+    assert envelopes <= set(full.data_vars)
+    for name in full.data_vars:
+        if name in envelopes:
+            assert np.all(np.isnan(bare[name].values)), name
+            assert np.all(np.isfinite(full[name].values)), name
+        else:
+            np.testing.assert_array_equal(bare[name].values, full[name].values, err_msg=name)

@@ -62,3 +62,10 @@ class OutputConfig(_Section):
         "the rule of slabtrack 0.1.0 and of most beam-element post-processors, kept "
         "for comparison with them",
     )
+    envelopes: bool = Field(
+        True,
+        description="the envelopes along the track (every node's every-step max and min of "
+        "the rail and slab deflection and moment); false skips them and reports them as "
+        "NaN, for runs that need only the histories (the isolation pass-bys, where they "
+        "took a quarter to a half of each step)",
+    )

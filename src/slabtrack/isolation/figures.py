@@ -29,10 +29,19 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path, *, force: bool = True) -> dict
         return path
 
     case = _wrap(ds.attrs.get("case", ""), 110)
+
+    def top(height: float) -> float:
+        """The axes' top for a figure ``height`` inches tall: room for the case's lines
+        (small type, 0.15 in each) and an axes title."""
+        return 1.0 - (0.45 + 0.15 * (case.count("\n") + 1)) / height
+
     f = ds.frequency.values
     paths = {}
     labels = {"slab": "floating slab", "reference": "reference"}
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True, constrained_layout=True)
+    # fixed margins rather than a layout engine: constrained layout took a third of the
+    # three figures' time (measured 2.5 -> 1.6 s for the three)
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    fig.subplots_adjust(left=0.11, right=0.97, bottom=0.08, top=top(7), hspace=0.1)
     for t in ds.track.values:
         ax1.loglog(f, ds.receptance.sel(track=t), label=f"FE, {labels[t]}")
         ax2.semilogx(f, np.degrees(ds.receptance_phase.sel(track=t)))
@@ -49,7 +58,8 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path, *, force: bool = True) -> dict
     fig.suptitle(case, fontsize="small")
     paths["receptance"] = save("receptance.png", fig)
 
-    fig, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.12, top=top(4.5))
     for t in ds.track.values:
         ax.loglog(f, ds.transmissibility.sel(track=t), label=labels[t])
     f0, onset = ds.attrs["slab_frequency"], ds.attrs["isolation_onset"]
@@ -65,7 +75,8 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path, *, force: bool = True) -> dict
     fig.suptitle(case, fontsize="small")
     paths["transmissibility"] = save("transmissibility.png", fig)
 
-    fig, ax = plt.subplots(figsize=(9, 4.8), constrained_layout=True)
+    fig, ax = plt.subplots(figsize=(9, 4.8))
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.17, top=top(4.8))
     bands = ds.band.values
     pos = np.arange(len(bands))
     width = 0.4 if "insertion_loss_passby" in ds else 0.8

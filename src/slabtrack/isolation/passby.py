@@ -26,7 +26,7 @@ from slabtrack.status import Code, Outcome, message
 def passby_config(cfg: SimulationConfig, roughness: Roughness) -> tuple[SimulationConfig, dict]:
     """The configuration of a pass-by run and what was changed for it: the mesh and time
     step of :func:`slabtrack.config.isolation_checks.passby_mesh`, every step recorded,
-    the roughness of the analysis.
+    no envelopes along the track, the roughness of the analysis.
 
     Raises
     ------
@@ -40,6 +40,7 @@ def passby_config(cfg: SimulationConfig, roughness: Roughness) -> tuple[Simulati
         "track.element_length": le,
         "solver.time_step": dt,
         "output.sample_interval": "auto",
+        "output.envelopes": False,  # the spectra need the forces only
         # wavelengths shorter than v / f_top excite nothing that is reported
         "irregularity.roughness_wavelength_min": v / (MESH_PASSING_MARGIN * f_top),
         **roughness.updates,
@@ -142,10 +143,14 @@ def run_passby(
     window_length = end - start
     if segment == "auto":
         segment = min(window_length, 2.0)
-    from slabtrack.irregularity.profiles import irregularity_profile
+    from slabtrack.irregularity.profiles import irregularity_profile, profile_on_grid
 
+    # the roughness under the leading wheel at the samples: a uniform grid, evaluated by
+    # phasor rotation (a cosine per wave and sample took 3 s a pass-by on a 200 m track)
     lead = ds.wheel_position.values[keep].max(axis=1)
-    rough = irregularity_profile(cfg.irregularity)(lead)
+    spacing = cfg.vehicle.speed * dt
+    rough = profile_on_grid(irregularity_profile(cfg.irregularity), lead[:1], spacing,
+                            len(lead))[:, 0]  # fmt: skip
 
     def welch(signal_: np.ndarray, seconds: float) -> tuple[np.ndarray, np.ndarray, int]:
         nperseg = max(8, min(len(signal_), round(seconds / dt)))

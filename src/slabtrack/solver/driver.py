@@ -226,6 +226,10 @@ class Simulation:
         """The arrays computed so far (all of them once the run is complete)."""
         kept = self.steps_done // self.every + 1
         rec = self.recorder
+        envelope, moment_envelope = rec.envelope, self.moments.envelope
+        if not self.cfg.output.envelopes:  # not computed (output.envelopes)
+            envelope, moment_envelope = (np.full_like(x, np.nan) for x in (envelope,
+                                                                           moment_envelope))
         return RawRun(
             config=self.cfg,
             track=self.track,
@@ -238,10 +242,10 @@ class Simulation:
             contact_force=rec.contact_force[:kept],
             vehicle_state=rec.vehicle_state[:kept],
             vehicle_acceleration=rec.vehicle_acceleration[:kept],
-            envelope=rec.envelope,
+            envelope=envelope,
             moments=self.moments.moments[:kept],
             moment_extremes=self.moments.extremes,
-            moment_envelope=self.moments.envelope,
+            moment_envelope=moment_envelope,
             under=self.moments.under[:kept],
             under_extremes=self.moments.under_extremes,
             passing=self.moments.passing,

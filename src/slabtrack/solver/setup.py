@@ -155,14 +155,18 @@ def moment_recorder(cfg: SimulationConfig, track: TrackModel, n_samples: int, n_
     of_element = -np.ones((track.n_elements, 2), dtype=np.int64)
     for j, e in enumerate(nodes.element):
         of_element[e, int(of_element[e, 0] >= 0)] = j
+    local = nodes.local
+    if not cfg.output.envelopes:  # no node operators: the envelope loops do nothing
+        node_dofs, which, base, local = node_dofs[:0], which[:0], base[:0], local[:0]
+        of_element[:] = -1
     ns = len(cfg.sensors)
     bounds = np.array([[-np.inf], [np.inf]])
-    fast, coefficients = _factored_nodes(cfg, table, which, base, nodes.local)
+    fast, coefficients = _factored_nodes(cfg, table, which, base, local)
     return MomentRecorder(
         equilibrium=cfg.output.moment_recovery == "equilibrium",
         sensors=RecoveryPoints(np.where(sensors.dofs < 0, n, sensors.dofs),
                                sensors.weights, sensors.element, sensors.local),
-        nodes=NodeRecovery(node_dofs, table, which, nodes.local, of_element, base, fast,
+        nodes=NodeRecovery(node_dofs, table, which, local, of_element, base, fast,
                            coefficients),
         moments=np.full((n_samples, 4, ns), np.nan),
         extremes=np.tile(bounds[:, :, None], (1, 4, ns)),
@@ -231,6 +235,8 @@ def recorder(cfg: SimulationConfig, track: TrackModel, every: int, n_samples: in
     n = track.n_dofs
     probe_idx, probe_w = _probe_table(track, cfg.sensors)
     deflection, idx, wgt = track.node_operators()  # constrained DOFs point at slot n
+    if not cfg.output.envelopes:  # no node operators: the envelope loops do nothing
+        deflection, idx, wgt = deflection[:, :0], idx[:, :0], wgt[:, :0]
     bounds = np.array([[-np.inf], [np.inf]])
     npr = len(probe_idx)
     soil = np.zeros(0, dtype=np.int64)  # the force into the soil, where it is not the fused
