@@ -14,11 +14,16 @@ _ISO_14837_RANGES = ((1.0, 80.0, "ground-borne vibration (ISO 14837-1: 1-80 Hz)"
 and of ground-borne noise, ISO 14837-1:2005, clauses 5.2 and 5.3."""
 
 
+TITLE_Y = 1.0
+"""Axes titles at a fixed height: matplotlib otherwise lays every tick label out again to
+place them (a third of the three figures' drawing time, measured)."""
+
+
 def plot_isolation(ds: xr.Dataset, out_dir: Path, *, force: bool = True) -> dict[str, Path]:
     """Receptance, transmissibility and IL bar chart figures (PNG) in ``out_dir``, each
     titled with the case (``ds.attrs["case"]``), written atomically (an existing file is
     replaced only with ``force``)."""
-    from slabtrack.io.figures import _pyplot, _wrap
+    from slabtrack.io.figures import _pyplot, _wrap, fixed_margins
     from slabtrack.io.outputs import atomic_write
 
     plt = _pyplot()
@@ -29,19 +34,11 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path, *, force: bool = True) -> dict
         return path
 
     case = _wrap(ds.attrs.get("case", ""), 110)
-
-    def top(height: float) -> float:
-        """The axes' top for a figure ``height`` inches tall: room for the case's lines
-        (small type, 0.15 in each) and an axes title."""
-        return 1.0 - (0.45 + 0.15 * (case.count("\n") + 1)) / height
-
     f = ds.frequency.values
     paths = {}
     labels = {"slab": "floating slab", "reference": "reference"}
-    # fixed margins rather than a layout engine: constrained layout took a third of the
-    # three figures' time (measured 2.5 -> 1.6 s for the three)
     fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
-    fig.subplots_adjust(left=0.11, right=0.97, bottom=0.08, top=top(7), hspace=0.1)
+    fixed_margins(fig, case, left=0.9, hspace=0.1)
     for t in ds.track.values:
         ax1.loglog(f, ds.receptance.sel(track=t), label=f"FE, {labels[t]}")
         ax2.semilogx(f, np.degrees(ds.receptance_phase.sel(track=t)))
@@ -52,14 +49,14 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path, *, force: bool = True) -> dict
     ax1.legend(fontsize="small")
     ax2.set_ylabel("phase [deg]")
     ax2.set_xlabel("frequency [Hz]")
-    ax1.set_title(f"rail receptance at x = {ds.attrs['sensor']:g} m")
+    ax1.set_title(f"rail receptance at x = {ds.attrs['sensor']:g} m", y=TITLE_Y)
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3, which="both")
     fig.suptitle(case, fontsize="small")
     paths["receptance"] = save("receptance.png", fig)
 
     fig, ax = plt.subplots(figsize=(8, 4.5))
-    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.12, top=top(4.5))
+    fixed_margins(fig, case)
     for t in ds.track.values:
         ax.loglog(f, ds.transmissibility.sel(track=t), label=labels[t])
     f0, onset = ds.attrs["slab_frequency"], ds.attrs["isolation_onset"]
@@ -69,14 +66,14 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path, *, force: bool = True) -> dict
     ax.axhline(1.0, color="0.5", lw=0.8)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("invert force / rail force [-]")
-    ax.set_title("force transmissibility to the invert")
+    ax.set_title("force transmissibility to the invert", y=TITLE_Y)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize="small")
     fig.suptitle(case, fontsize="small")
     paths["transmissibility"] = save("transmissibility.png", fig)
 
     fig, ax = plt.subplots(figsize=(9, 4.8))
-    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.17, top=top(4.8))
+    fixed_margins(fig, case, left=0.7, bottom=0.8)
     bands = ds.band.values
     pos = np.arange(len(bands))
     width = 0.4 if "insertion_loss_passby" in ds else 0.8
@@ -95,7 +92,7 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path, *, force: bool = True) -> dict
     ax.set_ylabel("insertion loss [dB]")
     ax.set_title(
         f"insertion loss of the floating slab against the reference (f0 = {f0:.1f} Hz, IL "
-        f"20-100 Hz = {ds.attrs['insertion_loss_20_100']:.1f} dB)"
+        f"20-100 Hz = {ds.attrs['insertion_loss_20_100']:.1f} dB)", y=TITLE_Y,
     )
     ax.grid(alpha=0.3, axis="y")
     ax.legend(fontsize="small")

@@ -23,13 +23,14 @@ labels come from :data:`slabtrack.results.metrics.REGISTRY`."""
 def plot_study(table, metric: str, scale: float, label: str, path=None, axes=None, study=None):  # noqa: ANN001, ANN201, E501
     """Value against slab thickness, one line per bearing stiffness, one panel per axle
     load (the paper's layout); with ``study`` the title names its base case."""
-    from slabtrack.io.figures import _pyplot
+    from slabtrack.io.figures import _pyplot, fixed_margins
 
     plt = _pyplot()
     loads = sorted(table[AXLE].unique())
     if axes is None:
         fig, axes = plt.subplots(1, len(loads), figsize=(4.2 * len(loads), 3.8), sharey=False,
-                                 constrained_layout=True, squeeze=False)  # fmt: skip
+                                 squeeze=False)  # fmt: skip
+        fixed_margins(fig, study_title(study) if study is not None else "", wspace=0.3)
         axes = axes[0]
     else:
         fig = axes[0].figure
@@ -39,7 +40,7 @@ def plot_study(table, metric: str, scale: float, label: str, path=None, axes=Non
             line = line.sort_values(THICKNESS)
             ax.plot(line[THICKNESS], line[metric] * scale, "o-", ms=4,
                     label=f"k2 = {k2 / 1e6:g} MN/m²")  # fmt: skip
-        ax.set_title(f"axle load {load / 1000:g} t")
+        ax.set_title(f"axle load {load / 1000:g} t", y=1.0)  # fixed: no tick re-layout
         ax.set_xlabel("slab thickness [m]")
         ax.grid(alpha=0.3)
     axes[0].set_ylabel(label)
@@ -93,13 +94,12 @@ def plot_any_study(table, study, metric: str, path=None):  # noqa: ANN001, ANN20
     -------
     matplotlib.figure.Figure
     """
-    from slabtrack.io.figures import _pyplot
+    from slabtrack.io.figures import _pyplot, fixed_margins
 
     plt = _pyplot()
     keys = list(study.keys)
     _, unit, scale = quantity(metric)
-    fig, axes = plt.subplots(1, len(keys), figsize=(5.2 * len(keys), 4.4), squeeze=False,
-                             constrained_layout=True)  # fmt: skip
+    fig, axes = plt.subplots(1, len(keys), figsize=(5.2 * len(keys), 4.4), squeeze=False)
     for ax, key in zip(axes[0], keys, strict=True):
         others = [k for k in keys if k != key]
         _, kunit, kscale = quantity(key)
@@ -125,7 +125,9 @@ def plot_any_study(table, study, metric: str, path=None):  # noqa: ANN001, ANN20
             ax.legend(fontsize="x-small")
     if table["seed"].notna().any():
         axes[0][0].set_title(f"mean over {table['seed'].nunique()} seeds", fontsize="small")
-    fig.suptitle(study_title(study), fontsize="small")
+    title = study_title(study)
+    fig.suptitle(title, fontsize="small")
+    fixed_margins(fig, title, axes_title=table["seed"].notna().any(), wspace=0.3)
     if path is not None:
         fig.savefig(path, dpi=100)
     plt.close(fig)
@@ -157,10 +159,11 @@ def _any_study_figures(study, ok, out_dir: Path, paths: dict) -> list[str]:  # n
 def plot_isolation_chart(table, path=None):  # noqa: ANN001, ANN201
     """Design chart: f0 and IL 20-100 Hz against bearing stiffness, one line per slab
     thickness (the lightest axle load; IL hardly depends on it)."""
-    from slabtrack.io.figures import _pyplot
+    from slabtrack.io.figures import _pyplot, fixed_margins
 
     plt = _pyplot()
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), constrained_layout=True)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
+    fixed_margins(fig, "title", axes_title=False, wspace=0.3)  # the suptitle: one line
     sub = table[table[AXLE] == table[AXLE].min()]
     for d, group in sub.groupby(THICKNESS):
         group = group.sort_values(BEARING)
