@@ -212,6 +212,47 @@ def sweep() -> dict:
     return out
 
 
+def sweep_case(repeats: int) -> dict:
+    """Where one sweep case's time goes (``studies.run.run_case`` on the base case, stage
+    by stage, medians): configuration, matrices and static start, the step loop, the run's
+    record (dataset, metrics), the isolation metrics (the frequency-domain analysis)."""
+    import warnings
+
+    from slabtrack.config.simulation import validate
+    from slabtrack.results.result import result_from_raw
+    from slabtrack.studies.run import _analysis_metrics
+
+    data = slabtrack.load_config(preset="paper").model_dump(mode="json")
+    stages: dict[str, list[float]] = {k: [] for k in (
+        "configuration", "matrices_and_static_start", "step_loop", "record",
+        "isolation_metrics")}  # fmt: skip
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for i in range(repeats + 1):
+            marks = [time.perf_counter()]
+            cfg = validate(data)
+            marks.append(time.perf_counter())
+            sim = Simulation(cfg)
+            marks.append(time.perf_counter())
+            while sim.steps_done < sim.n_steps:
+                assert sim.advance(1 << 30), sim.message
+            marks.append(time.perf_counter())
+            result_from_raw(sim.raw()).metrics()
+            marks.append(time.perf_counter())
+            _analysis_metrics(cfg)
+            marks.append(time.perf_counter())
+            if i:  # the first warms up
+                for key, a, b in zip(stages, marks, marks[1:], strict=False):
+                    stages[key].append(b - a)
+    out = {k: statistics.median(v) for k, v in stages.items()}
+    total = sum(out.values())
+    out["total"] = total
+    out["beyond_step_loop_fraction"] = 1.0 - out["step_loop"] / total
+    out["beyond_step_loop_and_isolation_fraction"] = 1.0 - (
+        out["step_loop"] + out["isolation_metrics"]) / total  # fmt: skip
+    return out
+
+
 def _numba_cache_files() -> list[Path]:
     pkg = Path(slabtrack.__file__).parent
     return [p for p in pkg.rglob("__pycache__/*") if p.suffix in (".nbi", ".nbc")]
@@ -368,6 +409,7 @@ BENCHMARKS = {  # the OpenSeesPy comparison after every other in-process timing 
     "route": lambda a: route(a.repeats),
     "opensees": lambda a: opensees_comparison(a.repeats),
     "sweep": lambda a: sweep(),
+    "sweep_case": lambda a: sweep_case(a.repeats),
     "whole_process": lambda a: whole_process(),
     "memory": lambda a: memory(),
     "isolation": lambda a: isolation(a.repeats),

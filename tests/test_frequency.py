@@ -725,3 +725,25 @@ def test_track_response_rejects_positions_off_the_track(forces, responses):
     except ValueError:
         return
     raise AssertionError(f"no ValueError for positions {forces}, {responses}")
+
+
+def test_track_responses_are_reused_only_for_the_same_track():
+    """A sweep's cases share their reference track: the response is solved once per track
+    and inputs (kept read-only), and a change to any track key, or to the inputs, solves
+    anew; the vehicle does not enter."""
+    from slabtrack.isolation import response
+
+    cfg = slabtrack.load_config(preset="paper")
+    f, x = np.array([5.0, 40.0, 120.0]), [25.0]
+    first = track_response(cfg, f, x)
+    assert track_response(cfg.with_updates({"vehicle.axle_load": 20e3}), f, x) is first
+    with pytest.raises(ValueError):
+        first.rail[0, 0, 0] = 1.0  # read-only: nobody changes what others reuse
+    for changed, inputs in (({"bearings.stiffness": 60e6}, (f, x)),
+                            ({"slab.thickness": 0.25}, (f, x)), ({}, (f[:2], x)),
+                            ({}, (f, [26.0]))):  # fmt: skip
+        other = track_response(cfg.with_updates(changed), *inputs)
+        assert other is not first
+        response._RESPONSES.clear()
+        fresh = track_response(cfg.with_updates(changed), *inputs)
+        np.testing.assert_array_equal(fresh.rail, other.rail)

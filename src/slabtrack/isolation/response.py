@@ -16,6 +16,8 @@ invert from the support layer (bearings, or pads for direct fixation):
 
 from __future__ import annotations
 
+import json
+from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -132,6 +134,43 @@ def track_response(
     -------
     TrackResponse
     """
+    key = _cache_key(cfg, frequency, force_positions, response_positions, density)
+    if key in _RESPONSES:
+        _RESPONSES.move_to_end(key)
+        return _RESPONSES[key]
+    response = _track_response(cfg, frequency, force_positions, response_positions, track,
+                               density)  # fmt: skip
+    for value in vars(response).values():  # shared by later calls: nobody may change it
+        if isinstance(value, np.ndarray):
+            value.setflags(write=False)
+    _RESPONSES[key] = response
+    if len(_RESPONSES) > _CACHE_SIZE:
+        _RESPONSES.popitem(last=False)
+    return response
+
+
+_RESPONSES: OrderedDict = OrderedDict()
+"""The last few track responses of this process, by :func:`_cache_key`: the cases of a
+sweep share their reference track (and, varying the vehicle only, the slab track), whose
+response would otherwise be solved again for each (a third of a Table 3 case's
+frequency-domain analysis)."""
+_CACHE_SIZE = 4
+
+_NOT_TRACK = {"vehicle", "contact", "irregularity", "solver", "output", "isolation",
+              "receiver"}  # fmt: skip
+"""Configuration sections the track's response does not depend on."""
+
+
+def _cache_key(cfg, frequency, force_positions, response_positions, density):  # noqa: ANN001, ANN202
+    """What a track response depends on: the track's sections of ``cfg`` and the inputs."""
+    sections = json.dumps(cfg.model_dump(mode="json", exclude=_NOT_TRACK), sort_keys=True)
+    arrays = tuple(None if a is None else np.asarray(a, dtype=float).tobytes()
+                   for a in (frequency, force_positions, response_positions))  # fmt: skip
+    return sections, arrays, bool(density)
+
+
+def _track_response(cfg, frequency, force_positions, response_positions, track, density):  # noqa: ANN001, ANN202
+    """:func:`track_response`, solved."""
     from slabtrack.solver.harmonic import solve_frequencies
 
     track, f, xf, xr, bw, (kb, cb, mb), rhs, rail_rows, slab_rows, (k_s, c_s), x_inv, inv_rows = (
