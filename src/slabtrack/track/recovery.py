@@ -88,12 +88,13 @@ def _slot(beam: str | None) -> slice | None:
 
 
 def _coupling(cfg: SimulationConfig, layer: str, shape: np.ndarray, width: int) -> np.ndarray:
-    """Vector g with g . u_e = the layer's elongation at a point: w(above) - w(below)."""
+    """Vector g with g . u_e = the layer's elongation at a point: w(above) - w(below); for
+    ``shape`` (points, 4) one row per point."""
     above, below = layers(cfg)[layer]
-    g = np.zeros(width)
-    g[_slot(above)] = shape
+    g = np.zeros((*shape.shape[:-1], width))
+    g[..., _slot(above)] = shape
     if below is not None:
-        g[_slot(below)] = -shape
+        g[..., _slot(below)] = -shape
     return g
 
 
@@ -139,15 +140,18 @@ def element_matrices(cfg: SimulationConfig, track: TrackModel) -> ElementMatrice
                 c[rows] += damp * block
                 continue
             section = getattr(part, layer)
-            for x in discrete_positions(section.spacing, section.offset, cfg.track.length):
-                e = element_at(float(x), le, n_el)
-                if not stretch.first <= e < stretch.stop:
-                    continue
-                xi = float(np.clip(x / le - e, 0.0, 1.0))
-                g = _coupling(part, layer, hermite_shape(xi, le), width)
-                k[e] += stiff * section.spacing * np.outer(g, g)
-                c[e] += damp * section.spacing * np.outer(g, g)
-                supports[e].append((xi * le, layer, section.spacing, index))
+            x = np.asarray(discrete_positions(section.spacing, section.offset, cfg.track.length),
+                           dtype=float)  # fmt: skip
+            e = np.array([element_at(float(p), le, n_el) for p in x], dtype=np.int64)
+            inside = (stretch.first <= e) & (e < stretch.stop)
+            x, e = x[inside], e[inside]
+            xi = np.clip(x / le - e, 0.0, 1.0)
+            g = _coupling(part, layer, hermite_shape(xi, le).T, width)  # (supports, width)
+            outer = g[:, :, None] * g[:, None, :]
+            np.add.at(k, e, stiff * section.spacing * outer)  # in order, as a loop would
+            np.add.at(c, e, damp * section.spacing * outer)
+            for at, element in zip(xi * le, e.tolist(), strict=True):
+                supports[element].append((float(at), layer, section.spacing, index))
     return ElementMatrices(dofs, k, c, m, supports)
 
 
