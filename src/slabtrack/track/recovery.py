@@ -250,24 +250,44 @@ def recovery_operators(
                                                             width)  # fmt: skip
                 weights[points, 2 + b, kind] += coef * _pattern(part, layer, beam,
                                                                 j_int[points], width)  # fmt: skip
-    with_supports = [p for p in range(n) if el.supports[element[p]]]
-    for p in with_supports:
-        e, s = element[p], local[p]
-        for a, layer, spacing, index in el.supports[e]:
-            if a > s:
-                continue
-            part = stretches[index].config
-            stiff, damp = layer_coefficients(part, layer)
-            g = _coupling(part, layer, hermite_shape(a / le, le), width)
-            above, below = layers(part)[layer]
-            for beam, sign in ((above, 1.0), (below, -1.0)):
-                if beam not in ("rail", "slab"):
-                    continue
-                b = 0 if beam == "rail" else 1
-                for kind, coef in ((0, stiff), (1, damp)):
-                    weights[p, b, kind] += sign * coef * spacing * (s - a) * g
-                    weights[p, 2 + b, kind] += sign * coef * spacing * g
+    _add_supports_behind(weights, el, element, local, stretches, le)
     return RecoveryOperators(el.dofs[element], weights, element, local)
+
+
+def _add_supports_behind(weights, el, element, local, stretches, le):  # noqa: ANN001, ANN202
+    """Add to ``weights`` the discrete supports behind each point (``a <= s`` in its
+    element): their reactions' moments ``(s - a) g . u`` and shears, all point-support
+    pairs in one pass per rail/slab and u/v, in the pairs' order (the sums of a loop over
+    the points and their supports, bit for bit)."""
+    pairs = [(p, a, layer, spacing, index) for p in range(len(element))
+             for a, layer, spacing, index in el.supports[element[p]] if a <= local[p]]
+    if not pairs:
+        return
+    point = np.array([q[0] for q in pairs])
+    at = np.array([q[1] for q in pairs])
+    arm = local[point] - at
+    width = weights.shape[-1]
+    g = np.zeros((len(pairs), width))
+    # per pair and (rail/slab, u/v): sign * coefficient * spacing, zero where not joined
+    factor = np.zeros((len(pairs), 2, 2))
+    for key in {(q[2], q[4]) for q in pairs}:
+        layer, index = key
+        rows = np.array([q[2] == layer and q[4] == index for q in pairs])
+        part = stretches[index].config
+        g[rows] = _coupling(part, layer, hermite_shape(at[rows] / le, le).T, width)
+        stiff, damp = layer_coefficients(part, layer)
+        above, below = layers(part)[layer]
+        spacing = np.array([q[3] for q in pairs])[rows]
+        for beam, sign in ((above, 1.0), (below, -1.0)):
+            if beam in ("rail", "slab"):
+                b = 0 if beam == "rail" else 1
+                factor[rows, b, 0] = sign * stiff * spacing
+                factor[rows, b, 1] = sign * damp * spacing
+    for b in range(2):
+        for kind in range(2):
+            c = factor[:, b, kind]
+            np.add.at(weights[:, b, kind], point, (c * arm)[:, None] * g)
+            np.add.at(weights[:, 2 + b, kind], point, c[:, None] * g)
 
 
 def _densities(cfg: SimulationConfig, has_slab: bool) -> dict[str, list]:
