@@ -156,6 +156,21 @@ def grouped_band(factor_rows: np.ndarray, on_v: sp.spmatrix, on_a: sp.spmatrix,
     )  # fmt: skip
 
 
+@njit(cache=True, inline="always", fastmath={"reassoc", "contract"})
+def _coupling_product(table, o, x, b, width):  # noqa: ANN001, ANN202
+    """The four rows of a coupling block (``table`` from ``o``, ``[c, r]`` order) times
+    ``x[b:b + width]``; scalar results, inlined into the sweeps."""
+    t0 = t1 = t2 = t3 = 0.0
+    for c in range(width):
+        xc = x[b + c]
+        q = o + c * _U[4]
+        t0 += table[q] * xc
+        t1 += table[q + _U[1]] * xc
+        t2 += table[q + _U[2]] * xc
+        t3 += table[q + _U[3]] * xc
+    return t0, t1, t2, t3
+
+
 @njit(cache=True, fastmath={"reassoc", "contract"})
 def forward_grouped(band, v, a, loads, z):  # noqa: ANN001, ANN201
     """``z = L^-1 (A v + B a + loads)`` (the :class:`GroupedBand` ``band``; vectors of
@@ -205,15 +220,7 @@ def forward_grouped(band, v, a, loads, z):  # noqa: ANN001, ANN201
             for c in range(wf):
                 window_y[c] = z[lo + c] if lo + c >= 0 else 0.0
             sy, b = window_y, uintp(0)
-        o = p * uwf * _U[4]
-        t0 = t1 = t2 = t3 = 0.0
-        for c in range(uwf):
-            yc = sy[b + c]
-            q = o + c * _U[4]
-            t0 += fp[q] * yc
-            t1 += fp[q + _U[1]] * yc
-            t2 += fp[q + _U[2]] * yc
-            t3 += fp[q + _U[3]] * yc
+        t0, t1, t2, t3 = _coupling_product(fp, p * uwf * _U[4], sy, b, uwf)
         q = p * _U[16]  # L_gg^-1 is lower triangular: [c, r] at q + 4 c + r
         y0 = fd[q] * s0 - t0
         y1 = fd[q + _U[1]] * s0 + fd[q + _U[5]] * s1 - t1
@@ -254,15 +261,7 @@ def back_grouped_update(band, z, u, v, a, nm):  # noqa: ANN001, ANN201
                 j = i0 + GROUP + c
                 window[c] = z[j] if j < size else 0.0
             sx, b = window, uintp(0)
-        o = p * uwb * _U[4]
-        t0 = t1 = t2 = t3 = 0.0
-        for c in range(uwb):
-            xc = sx[b + c]
-            q = o + c * _U[4]
-            t0 += bn[q] * xc
-            t1 += bn[q + _U[1]] * xc
-            t2 += bn[q + _U[2]] * xc
-            t3 += bn[q + _U[3]] * xc
+        t0, t1, t2, t3 = _coupling_product(bn, p * uwb * _U[4], sx, b, uwb)
         y0, y1, y2, y3 = z[iu], z[iu + _U[1]], z[iu + _U[2]], z[iu + _U[3]]
         q = p * _U[16]  # L_gg^-T is upper triangular: [c, r] at q + 4 c + r
         d0 = bd[q] * y0 + bd[q + _U[4]] * y1 + bd[q + _U[8]] * y2 + bd[q + _U[12]] * y3 - t0
