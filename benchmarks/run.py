@@ -16,7 +16,7 @@ asserted: the figures go in the README's Performance section.
    process that has loaded OpenSeesPy runs about 2x slower;
    and a route (``fst-ends``) against the uniform floating slab of the same length;
 4. the default 36-case sweep, wall time with 1 and 2 workers (cluster start
-   included);
+   included), and one case's time stage by stage (``sweep_case``);
 5. ``slabtrack run`` as a whole process, first call (empty numba cache) and
    second call;
 6. peak memory of a long run against the number of output samples;
