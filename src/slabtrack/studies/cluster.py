@@ -101,6 +101,7 @@ def dask_client(
     SchedulerError
         Nothing answers at the address in time, or it has no worker in time.
     """
+    import dask
     from dask.distributed import Client, LocalCluster
 
     cluster = client = None
@@ -111,9 +112,15 @@ def dask_client(
             # logs are silenced up to CRITICAL: what goes wrong in a case is recorded with
             # it, and at Ctrl-C or SIGTERM a worker whose scheduler has gone would log a
             # heartbeat traceback at ERROR
-            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=":0",
-                                   silence_logs=logging.CRITICAL)  # fmt: skip
+            # glibc's own trim threshold for the workers, not the nanny's 64 KiB: with it,
+            # memory freed after each case went back to the system and came back as page
+            # faults, and two workers side by side ran each case 10 % slower (measured:
+            # 36 Table 3 cases on 2 workers, 14.3 -> 12.8 s)
+            untrimmed = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+            with dask.config.set(untrimmed):
+                cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                       dashboard_address=":0",
+                                       silence_logs=logging.CRITICAL)  # fmt: skip
             client = Client(cluster)
         else:
             address = scheduler_address(scheduler)
