@@ -25,6 +25,11 @@ def _wrap(text: str, width: int = 100) -> str:
     return "\n".join(textwrap.fill(line, width) for line in text.splitlines())
 
 
+TITLE_Y = 1.0
+"""Axes titles at a fixed height (``set_title(..., y=TITLE_Y)``): matplotlib otherwise lays
+every tick label out again to place them (a third of a figure's drawing time, measured)."""
+
+
 def fixed_margins(fig, title: str = "", *, left: float = 0.8, right: float = 0.2,  # noqa: ANN001
                   bottom: float = 0.55, axes_title: bool = True,
                   **spacing: float) -> None:  # fmt: skip

@@ -14,16 +14,11 @@ _ISO_14837_RANGES = ((1.0, 80.0, "ground-borne vibration (ISO 14837-1: 1-80 Hz)"
 and of ground-borne noise, ISO 14837-1:2005, clauses 5.2 and 5.3."""
 
 
-TITLE_Y = 1.0
-"""Axes titles at a fixed height: matplotlib otherwise lays every tick label out again to
-place them (a third of the three figures' drawing time, measured)."""
-
-
 def plot_isolation(ds: xr.Dataset, out_dir: Path, *, force: bool = True) -> dict[str, Path]:
     """Receptance, transmissibility and IL bar chart figures (PNG) in ``out_dir``, each
     titled with the case (``ds.attrs["case"]``), written atomically (an existing file is
     replaced only with ``force``)."""
-    from slabtrack.io.figures import _pyplot, _wrap, fixed_margins
+    from slabtrack.io.figures import TITLE_Y, _pyplot, _wrap, fixed_margins
     from slabtrack.io.outputs import atomic_write
 
     plt = _pyplot()

@@ -58,8 +58,9 @@ class Track(NamedTuple):
     newmark: np.ndarray
     """Newmark constants ``a1 .. a6`` (:func:`slabtrack.solver.driver.newmark_constants`)."""
     factor: np.ndarray
-    """Rows of the banded Cholesky factor of ``Keff`` (:mod:`slabtrack.solver.banded`), for
-    the wheels' influence vectors."""
+    """The forward substitution rows of the banded Cholesky factor of ``Keff``, (1, n,
+    bw + 1) (:mod:`slabtrack.solver.banded`), for the wheels' influence vectors (the back
+    rows are not needed: the step's sweeps use ``band``)."""
     band: object
     """The grouped blocks of the step's solves and of ``A v + B a``
     (:class:`slabtrack.solver.grouped.GroupedBand`)."""

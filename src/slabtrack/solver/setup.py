@@ -184,8 +184,9 @@ def moment_recorder(cfg: SimulationConfig, track: TrackModel, n_samples: int, n_
 
 def track_arguments(track: TrackModel, dt: float, newmark: np.ndarray, keff: sp.spmatrix,
                     bw: int, limit: float) -> Track:  # fmt: skip
-    """The track of the step loop: the effective matrix ``keff`` factorised (its rows for
-    the wheels, its grouped blocks with those of ``A v + B a`` for the step's solves), the
+    """The track of the step loop: the effective matrix ``keff`` factorised (its forward
+    substitution rows for the wheels, its grouped blocks with those of ``A v + B a`` for the
+    step's solves), the
     rail elements' DOFs and the foundation rows, constrained DOFs pointing at the spare slot
     ``n_dofs``.
 
@@ -201,7 +202,7 @@ def track_arguments(track: TrackModel, dt: float, newmark: np.ndarray, keff: sp.
                         (1.0 + a4) * track.mass + a6 * track.damping,
                         track.foundation_stiffness, track.foundation_damping)  # fmt: skip
     return Track(
-        dt=dt, newmark=newmark, factor=substitution_rows(factor_rows), band=band,
+        dt=dt, newmark=newmark, factor=substitution_rows(factor_rows)[:1], band=band,
         rail_el=np.where(track.rail_element_dofs < 0, n, track.rail_element_dofs),
         element_length=track.element_length,
         foundation_k=np.append(track.foundation_stiffness, 0.0),

@@ -23,14 +23,15 @@ labels come from :data:`slabtrack.results.metrics.REGISTRY`."""
 def plot_study(table, metric: str, scale: float, label: str, path=None, axes=None, study=None):  # noqa: ANN001, ANN201, E501
     """Value against slab thickness, one line per bearing stiffness, one panel per axle
     load (the paper's layout); with ``study`` the title names its base case."""
-    from slabtrack.io.figures import _pyplot, fixed_margins
+    from slabtrack.io.figures import TITLE_Y, _pyplot, fixed_margins
 
     plt = _pyplot()
     loads = sorted(table[AXLE].unique())
+    title = study_title(study) if study is not None else ""
     if axes is None:
         fig, axes = plt.subplots(1, len(loads), figsize=(4.2 * len(loads), 3.8), sharey=False,
                                  squeeze=False)  # fmt: skip
-        fixed_margins(fig, study_title(study) if study is not None else "", wspace=0.3)
+        fixed_margins(fig, title, wspace=0.3)
         axes = axes[0]
     else:
         fig = axes[0].figure
@@ -40,13 +41,13 @@ def plot_study(table, metric: str, scale: float, label: str, path=None, axes=Non
             line = line.sort_values(THICKNESS)
             ax.plot(line[THICKNESS], line[metric] * scale, "o-", ms=4,
                     label=f"k2 = {k2 / 1e6:g} MN/m²")  # fmt: skip
-        ax.set_title(f"axle load {load / 1000:g} t", y=1.0)  # fixed: no tick re-layout
+        ax.set_title(f"axle load {load / 1000:g} t", y=TITLE_Y)
         ax.set_xlabel("slab thickness [m]")
         ax.grid(alpha=0.3)
     axes[0].set_ylabel(label)
     axes[0].legend(fontsize="small")
     if study is not None:
-        fig.suptitle(study_title(study), fontsize="small")
+        fig.suptitle(title, fontsize="small")
     if path is not None:
         fig.savefig(path, dpi=100)
     return fig
@@ -162,8 +163,10 @@ def plot_isolation_chart(table, path=None):  # noqa: ANN001, ANN201
     from slabtrack.io.figures import _pyplot, fixed_margins
 
     plt = _pyplot()
+    title = (f"floating slab against direct fixation (axle load {table[AXLE].min() / 1e3:g} t, "
+             "frequency-domain model)")  # fmt: skip
     fig, axes = plt.subplots(1, 2, figsize=(10, 4.2))
-    fixed_margins(fig, "title", axes_title=False, wspace=0.3)  # the suptitle: one line
+    fixed_margins(fig, title, axes_title=False, wspace=0.3)
     sub = table[table[AXLE] == table[AXLE].min()]
     for d, group in sub.groupby(THICKNESS):
         group = group.sort_values(BEARING)
@@ -176,8 +179,7 @@ def plot_isolation_chart(table, path=None):  # noqa: ANN001, ANN201
         ax.set_xlabel("bearing stiffness k2 [MN/m²]")
         ax.grid(alpha=0.3)
         ax.legend()
-    fig.suptitle(f"floating slab against direct fixation (axle load "
-                 f"{table[AXLE].min() / 1e3:g} t, frequency-domain model)")  # fmt: skip
+    fig.suptitle(title)
     if path is not None:
         fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -263,26 +263,24 @@ def _add_supports_behind(weights, el, element, local, stretches, le):  # noqa: A
              for a, layer, spacing, index in el.supports[element[p]] if a <= local[p]]
     if not pairs:
         return
-    point = np.array([q[0] for q in pairs])
-    at = np.array([q[1] for q in pairs])
+    point, at, layer_of, spacing, stretch_of = (np.array(column)
+                                                for column in zip(*pairs, strict=True))
     arm = local[point] - at
     width = weights.shape[-1]
     g = np.zeros((len(pairs), width))
     # per pair and (rail/slab, u/v): sign * coefficient * spacing, zero where not joined
     factor = np.zeros((len(pairs), 2, 2))
-    for key in {(q[2], q[4]) for q in pairs}:
-        layer, index = key
-        rows = np.array([q[2] == layer and q[4] == index for q in pairs])
+    for layer, index in {(q[2], q[4]) for q in pairs}:
+        rows = (layer_of == layer) & (stretch_of == index)
         part = stretches[index].config
         g[rows] = _coupling(part, layer, hermite_shape(at[rows] / le, le).T, width)
         stiff, damp = layer_coefficients(part, layer)
         above, below = layers(part)[layer]
-        spacing = np.array([q[3] for q in pairs])[rows]
         for beam, sign in ((above, 1.0), (below, -1.0)):
             if beam in ("rail", "slab"):
                 b = 0 if beam == "rail" else 1
-                factor[rows, b, 0] = sign * stiff * spacing
-                factor[rows, b, 1] = sign * damp * spacing
+                factor[rows, b, 0] = sign * stiff * spacing[rows]
+                factor[rows, b, 1] = sign * damp * spacing[rows]
     for b in range(2):
         for kind in range(2):
             c = factor[:, b, kind]
