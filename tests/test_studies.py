@@ -148,14 +148,19 @@ def test_killed_sweep_resumes_to_the_same_table(tmp_path):
         stderr=subprocess.DEVNULL,
     )
     cases = killed / "cases"
+
+    def finished() -> list[Path]:
+        """The records on disk, not the temporary files of records being written."""
+        return [p for p in cases.glob("*.json") if not p.name.startswith(".")]
+
     deadline = time.time() + 120
     while time.time() < deadline:
-        if cases.exists() and len(list(cases.glob("*.json"))) >= 3:
+        if cases.exists() and len(finished()) >= 3:
             break
         time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
-    records = [p for p in cases.glob("*.json") if not p.name.startswith(".")]  # not temps
+    records = finished()
     assert 3 <= len(records) < n_cases, len(records)
     for record in records:
         json.loads(record.read_text())  # every record on disk is complete (atomic)
