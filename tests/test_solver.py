@@ -17,6 +17,7 @@ from slabtrack.solver.banded import (
 from slabtrack.solver.driver import Simulation, newmark_constants
 from slabtrack.solver.grouped import (
     back_grouped_update,
+    distinct_rows,
     forward_grouped,
     grouped_band,
     padded_size,
@@ -150,6 +151,24 @@ def test_grouped_tables_do_not_grow_with_the_track():
         assert band.kind.shape[0] == padded_size(keff.shape[0]) // 4
         counts.append(band.panel_v.shape[0])
     assert counts[0] == counts[1] < 20
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_distinct_rows_are_numpy_unique_rows(seed):
+    """The sets found over the runs of equal rows are :func:`numpy.unique`'s over all the
+    rows (axis 0): the same sets in the same order, each row in the same set, and the first
+    row of each set; on rows repeating in runs, recurring later, and all distinct."""
+    rng = np.random.default_rng(seed)
+    patterns = rng.integers(0, 3, size=(5, 3, 2)).astype(float)
+    runs = rng.integers(0, 5, size=40)
+    keys = np.concatenate([np.repeat(patterns[[k]], rng.integers(1, 6), axis=0) for k in runs])
+    for rows in (keys, keys[:1], rng.normal(size=(30, 3, 2))):
+        first, which = distinct_rows(rows)
+        sets, numpy_first, numpy_which = np.unique(rows.reshape(len(rows), -1), axis=0,
+                                                   return_index=True, return_inverse=True)
+        assert np.array_equal(rows.reshape(len(rows), -1)[first], sets)
+        assert np.array_equal(first, numpy_first)
+        assert np.array_equal(which, numpy_which.ravel())
 
 
 def test_decaying_forward_substitution_is_exact_to_rounding():

@@ -83,6 +83,29 @@ def padded_size(n: int) -> int:
     return -(-(n + 1) // GROUP) * GROUP
 
 
+def distinct_rows(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The distinct rows of ``keys`` (n, ...), compared as numbers, as :func:`numpy.unique`
+    with ``axis=0`` finds them (the same sets, in the same sorted order), but with the sort
+    over the first row of each run of equal consecutive rows only: along a track the rows
+    repeat in long runs, and sorting them all took most of the setup of a long track.
+
+    Returns
+    -------
+    first : ndarray of int64
+        The first row of each distinct set, in the sets' sorted order.
+    which : ndarray of int64
+        The set of each row.
+    """
+    flat = keys.reshape(len(keys), -1)
+    if len(flat) == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    starts = np.flatnonzero(np.concatenate([[True], np.any(flat[1:] != flat[:-1], axis=1)]))
+    _, first, of_run = np.unique(flat[starts], axis=0, return_index=True,
+                                 return_inverse=True)  # fmt: skip
+    run = np.repeat(np.arange(len(starts)), np.diff(np.append(starts, len(flat))))
+    return starts[first].astype(np.int64), of_run.reshape(-1)[run].astype(np.int64)
+
+
 def _trim(table: np.ndarray, axis: int) -> tuple[int, int]:
     """First and one-past-last index along ``axis`` where any entry of ``table`` is
     non-zero (the whole range when none is)."""
@@ -136,7 +159,8 @@ def grouped_band(factor_rows: np.ndarray, on_v: sp.spmatrix, on_a: sp.spmatrix,
              found[1].reshape(groups, GROUP)]  # fmt: skip
     shapes = [p.shape[1:] for p in parts]
     features = np.concatenate([p.reshape(groups, -1) for p in parts], axis=1)
-    kinds, kind = np.unique(features, axis=0, return_inverse=True)
+    first_of_kind, kind = distinct_rows(features)
+    kinds = features[first_of_kind]
     tables, start = [], 0
     for shape in shapes:
         size_of = int(np.prod(shape))
@@ -147,7 +171,7 @@ def grouped_band(factor_rows: np.ndarray, on_v: sp.spmatrix, on_a: sp.spmatrix,
     p0, _ = _trim(fprev, 1)
     _, n1 = _trim(bnext, 1)
     return GroupedBand(
-        kind=kind.reshape(-1).astype(np.int64),
+        kind=kind,
         panel_v=np.ascontiguousarray(pv[:, :, c0:c1]),
         panel_a=np.ascontiguousarray(pa[:, :, c0:c1]), panel_offset=c0 - bw,
         forward_diag=fdiag, forward_prev=np.ascontiguousarray(fprev[:, p0:]),

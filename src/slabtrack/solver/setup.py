@@ -13,7 +13,7 @@ import scipy.sparse as sp
 
 from slabtrack.config.simulation import SimulationConfig
 from slabtrack.solver.banded import cholesky_lower_rows, substitution_rows
-from slabtrack.solver.grouped import grouped_band
+from slabtrack.solver.grouped import distinct_rows, grouped_band
 from slabtrack.solver.kernel import Track, Vehicle
 from slabtrack.solver.recording import (
     MomentRecorder,
@@ -84,8 +84,8 @@ def _distinct_rows(weights: np.ndarray, digits: int = 13) -> tuple[np.ndarray, n
     scale = np.abs(flat).max(axis=1, keepdims=True)
     scale[scale == 0] = 1.0
     key = np.round(flat / scale, digits) * scale
-    _, first, which = np.unique(key, axis=0, return_index=True, return_inverse=True)
-    return np.ascontiguousarray(weights[first]), which.astype(np.int64).ravel()
+    first, which = distinct_rows(key)
+    return np.ascontiguousarray(weights[first]), which
 
 
 def _moving_points(cfg: SimulationConfig, track: TrackModel, elements) -> MovingPoints:  # noqa: ANN001

@@ -176,12 +176,14 @@ class TrackModel:
             deflection[b, -1] = el[-1, 2]
             ends = (deflection[b, 1:-1] < 0) & (el[:-1, 2] >= 0)  # a beam ending at the node
             deflection[b, 1:-1][ends] = el[:-1, 2][ends]
-            for j in range(n_nodes):
-                stencil = self._stencil(j * self.element_length, 2)
-                for slot, (e, xi, weight) in zip((0, 4), stencil, strict=False):
-                    idx[b, j, slot : slot + 4] = el[e]
-                    shape = hermite_curvature(xi, self.element_length)
-                    wgt[b, j, slot : slot + 4] = weight * shape
+            inner = np.arange(1, n_nodes - 1)  # _stencil's rule: the inner nodes at once
+            rows = [(inner, 0, inner - 1, 1.0, 0.5), (inner, 4, inner, 0.0, 0.5)] + [
+                (j, slot, *term) for j in (0, n_nodes - 1)  # the end nodes: one element
+                for slot, term in zip((0, 4), self._stencil(j * self.element_length, 2),
+                                      strict=False)]  # fmt: skip
+            for j, slot, e, xi, weight in rows:
+                idx[b, j, slot : slot + 4] = el[e]
+                wgt[b, j, slot : slot + 4] = weight * hermite_curvature(xi, self.element_length)
         wgt[idx < 0] = 0.0
         return deflection, idx, wgt
 

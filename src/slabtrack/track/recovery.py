@@ -192,15 +192,17 @@ class RecoveryOperators:
     local: np.ndarray
 
 
-def point_element(track: TrackModel, x: float) -> tuple[int, float]:
+def point_element(track: TrackModel, x: float, has: np.ndarray | None = None
+                  ) -> tuple[int, float]:  # fmt: skip
     """Element and local coordinate s [m] of ``x``: the element to the right of a node (the
-    one to its left where a slab ends there), the last element at the track's end."""
+    one to its left where a slab ends there), the last element at the track's end;
+    ``has`` is ``track.element_has_slab`` when the caller has it already."""
     le = track.element_length
     q = mesh_coordinate(x, le)
     if q == int(q):  # on a node (within the tolerance of element_at)
         x = q * le
     e = element_at(x, le, track.n_elements)
-    has = track.element_has_slab
+    has = track.element_has_slab if has is None else has
     if q == int(q) and 0 < q == e and not has[e] and has[e - 1]:  # a slab ending here
         e -= 1
     return e, min(max(x - e * le, 0.0), le)
@@ -230,8 +232,9 @@ def recovery_operators(
     weights = np.zeros((n, 4, 3, width))
     element = np.zeros(n, dtype=np.int64)
     local = np.zeros(n)
+    has = track.element_has_slab
     for p, x in enumerate(positions):
-        element[p], local[p] = point_element(track, float(x))
+        element[p], local[p] = point_element(track, float(x), has)
     stretches, stretch_of = _stretch_of(track)
     j_int, i_int = _shape_moments(local, le)
     for kind, mats in enumerate((el.stiffness, el.damping, el.mass)):
@@ -254,23 +257,39 @@ def recovery_operators(
     return RecoveryOperators(el.dofs[element], weights, element, local)
 
 
+def _support_columns(el: ElementMatrices) -> tuple[np.ndarray, ...] | None:
+    """The discrete supports of all elements (``el.supports``) as columns, in element then
+    slot order: element, slot in it, s [m], layer, spacing [m], stretch; None when none."""
+    slots = [(e, j, *support) for e, supports in enumerate(el.supports)
+             for j, support in enumerate(supports)]  # fmt: skip
+    return tuple(np.array(column) for column in zip(*slots, strict=True)) if slots else None
+
+
 def _add_supports_behind(weights, el, element, local, stretches, le):  # noqa: ANN001, ANN202
     """Add to ``weights`` the discrete supports behind each point (``a <= s`` in its
     element): their reactions' moments ``(s - a) g . u`` and shears, all point-support
     pairs in one pass per rail/slab and u/v, in the pairs' order (the sums of a loop over
     the points and their supports, bit for bit)."""
-    pairs = [(p, a, layer, spacing, index) for p in range(len(element))
-             for a, layer, spacing, index in el.supports[element[p]] if a <= local[p]]
-    if not pairs:
+    columns = _support_columns(el)
+    if columns is None:
         return
-    point, at, layer_of, spacing, stretch_of = (np.array(column)
-                                                for column in zip(*pairs, strict=True))
+    of_element, _, s_at, s_layer, s_spacing, s_stretch = columns
+    count = np.bincount(of_element, minlength=el.dofs.shape[0])
+    per = count[element]  # supports in each point's element
+    point = np.repeat(np.arange(len(element)), per)
+    first = np.cumsum(count) - count  # first support of each element
+    k = first[element][point] + np.arange(len(point)) - np.repeat(np.cumsum(per) - per, per)
+    behind = s_at[k] <= local[point]
+    point, k = point[behind], k[behind]
+    if not len(point):
+        return
+    at, layer_of, spacing, stretch_of = s_at[k], s_layer[k], s_spacing[k], s_stretch[k]
     arm = local[point] - at
     width = weights.shape[-1]
-    g = np.zeros((len(pairs), width))
+    g = np.zeros((len(point), width))
     # per pair and (rail/slab, u/v): sign * coefficient * spacing, zero where not joined
-    factor = np.zeros((len(pairs), 2, 2))
-    for layer, index in {(q[2], q[4]) for q in pairs}:
+    factor = np.zeros((len(point), 2, 2))
+    for layer, index in set(zip(layer_of.tolist(), stretch_of.tolist(), strict=True)):
         rows = (layer_of == layer) & (stretch_of == index)
         part = stretches[index].config
         g[rows] = _coupling(part, layer, hermite_shape(at[rows] / le, le).T, width)
@@ -428,15 +447,20 @@ def moving_point_operators(
     n_sup = max(1, max(len(s) for s in el.supports))
     sup_a = np.full((n_el, n_sup), np.inf)
     sup_g = np.zeros((n_el, n_sup, 3, width))
-    for e, supports in enumerate(el.supports):
-        for j, (a, layer, spacing, index) in enumerate(supports):
+    columns = _support_columns(el)
+    if columns is not None:
+        element, slot, at, layer_of, spacing, stretch_of = columns
+        for layer, index in set(zip(layer_of.tolist(), stretch_of.tolist(), strict=True)):
             part = stretches[index].config
             if layers(part)[layer][0] != "rail":
                 continue
-            g = _coupling(part, layer, hermite_shape(a / le, le), width)
+            rows = (layer_of == layer) & (stretch_of == index)
+            e, j = element[rows], slot[rows]
+            g = _coupling(part, layer, hermite_shape(at[rows] / le, le).T, width)
             stiff, damp = layer_coefficients(part, layer)
-            sup_a[e, j] = a
-            sup_g[e, j, 0], sup_g[e, j, 1] = stiff * spacing * g, damp * spacing * g
+            sup_a[e, j] = at[rows]
+            sup_g[e, j, 0] = (stiff * spacing[rows])[:, None] * g
+            sup_g[e, j, 1] = (damp * spacing[rows])[:, None] * g
     return MovingPointOperators(el.dofs, full, np.arange(n_el), sup_a, sup_g)
 
 
