@@ -295,6 +295,56 @@ def test_a_run_that_compiles_says_so(capsys, monkeypatch):
         assert err.count(COMPILING) == said, err
 
 
+_COLD_COMPILE = """
+import json, warnings
+from numba.core import event
+import slabtrack
+from slabtrack.solver import driver, warm
+
+records = event.RecordingListener()
+event.register("numba:compile", records)
+cfg = slabtrack.load_config(preset="paper").with_updates(
+    {"track.length": 40.0, "vehicle.start_position": 2.0, "solver.duration": 0.002})
+signatures = []
+original = driver.compile_on_two_cores
+driver.compile_on_two_cores = lambda args: signatures.extend(warm.callee_signatures(args)) \
+    or original(args)
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")
+    slabtrack.simulate(cfg)
+inside, depth, compiled = [], 0, []
+for _, ev in records.buffer:  # the functions compiled here, and those inside the step loop's
+    name = ev.data["dispatcher"].py_func.__name__
+    if ev.is_start:
+        compiled.append(name)
+        if depth:
+            inside.append(name)
+        depth += depth > 0 or name == "run_steps"
+    else:
+        depth -= depth > 0
+print(json.dumps({"inside": inside, "compiled": compiled,
+                  "helper": [name for _, name, _ in signatures[0]],
+                  "here": [name for _, name, _ in signatures[1]]}))
+"""
+
+
+def test_the_first_run_compiles_the_loops_callees_beforehand_half_in_a_helper(tmp_path):
+    """With an empty cache (numba compiles everything), the callees of the step loop are
+    compiled for exactly the argument types the loop calls them with: the loop's own
+    compile compiles none of them again, and the helper's share is not compiled in this
+    process at all (it comes from the cache the helper wrote).  A changed call in the
+    loop that :func:`slabtrack.solver.warm.callee_signatures` does not follow fails here."""
+    env = {**os.environ, "PYTHONPATH": str(SRC), "NUMBA_CACHE_DIR": str(tmp_path)}
+    proc = subprocess.run([sys.executable, "-c", _COLD_COMPILE], capture_output=True,
+                          text=True, env=env)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout.splitlines()[-1])
+    assert "run_steps" in out["compiled"]  # the cache was empty: this was a first run
+    assert out["helper"] and out["here"]
+    assert not set(out["helper"] + out["here"]) & set(out["inside"]), out["inside"]
+    assert not set(out["helper"]) & set(out["compiled"]), out["compiled"]
+
+
 def test_the_cache_probe_sees_the_compiled_loop():
     """Once a run has compiled the step loop, numba's cache index holds it.  The probe reads
     numba's private cache API and says True when that is gone; read here directly, so that

@@ -34,6 +34,7 @@ from slabtrack.solver.setup import (
     vehicle_arguments,
 )
 from slabtrack.solver.static import static_equilibrium
+from slabtrack.solver.warm import compile_on_two_cores
 from slabtrack.status import Code, message
 from slabtrack.track import TrackModel, assemble_track
 from slabtrack.vehicle import VehicleModel, build_vehicle
@@ -44,9 +45,9 @@ CHUNK_STEPS = 4096
 
 def compiled_and_cached() -> bool:
     """Whether numba's on-disk cache holds the step loop compiled from this source by this
-    numba: False before the first run after an install, which compiles it (20 s to a
-    minute, once).  Reads numba's cache index (private API): True when that changes, so
-    that nothing false is said."""
+    numba: False before the first run after an install, which compiles it (once, on two
+    cores: :mod:`slabtrack.solver.warm`).  Reads numba's cache index (private API): True
+    when that changes, so that nothing false is said."""
     try:
         return bool(run_steps._cache._cache_file._load_index())
     except Exception:  # noqa: BLE001 - numba internals
@@ -208,10 +209,11 @@ class Simulation:
         contact = Contact(irregularity=r, coefficient=self.coefficient,
                           tolerance=self.tolerance, max_iter=cfg.solver.max_iterations,
                           delta=self.delta)  # fmt: skip
-        code, steps = self.kernel(
-            self.steps_done, count, self.track_args, self.motion, self.vehicle_args, contact,
-            self.state, self.recorder, self.moments,
-        )  # fmt: skip
+        args = (self.steps_done, count, self.track_args, self.motion, self.vehicle_args,
+                contact, self.state, self.recorder, self.moments)  # fmt: skip
+        if self.kernel is run_steps and not run_steps.overloads and not compiled_and_cached():
+            compile_on_two_cores(args)  # the first run after an install
+        code, steps = self.kernel(*args)
         self.solver_time += time.perf_counter() - started
         self.steps_done += steps
         if code != Code.COMPLETE:

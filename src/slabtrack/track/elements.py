@@ -151,10 +151,11 @@ def hermite_moments(s, length):  # noqa: ANN001, ANN201
 def hermite_shape(xi: float | np.ndarray, length: float) -> np.ndarray:
     """Hermite cubic shape functions at ``xi = s / l`` in [0, 1], shape ``(4, *xi.shape)``.
 
-    :func:`hermite_values` as an array.
+    :func:`hermite_values` as an array, evaluated by numpy (its Python twin: the same
+    operations, and nothing to compile for each kind of array the setup passes).
     """
     xi = np.asarray(xi, dtype=float)
-    return np.array(hermite_values(float(xi) if xi.ndim == 0 else xi, float(length)))
+    return np.array(hermite_values.py_func(float(xi) if xi.ndim == 0 else xi, float(length)))
 
 
 @njit(cache=True)

@@ -1,0 +1,92 @@
+"""Compiling the step loop on two cores, the first time.
+
+numba compiles :func:`~slabtrack.solver.kernel.run_steps` on the first run after an
+install (its on-disk cache then serves every later run).  Its callees are separate
+functions, each compiled and cached on its own before the loop that calls them, and a
+second process can compile some of them while this one compiles the others: the
+recorder of the moments from element equilibrium (a quarter of the work) goes to a helper
+process, the band solves, the contact and the other recorder are compiled here, and the
+step loop itself, compiled last, finds them all in the cache.
+
+Each callee is compiled for the argument types the step loop calls it with, read here
+from the loop's own arguments (:func:`callee_signatures`).  Should one of them not be the
+loop's (a changed call), the loop compiles that callee again itself: slower, never wrong.
+The helper's failure, or its absence, costs time only.
+"""
+
+from __future__ import annotations
+
+import pickle
+import subprocess
+import sys
+from importlib import import_module
+
+import numpy as np
+from numba import typeof, types
+
+HELPER_TIMEOUT = 120.0
+"""Seconds to wait for the helper process before compiling without it."""
+
+
+def callee_signatures(args: tuple) -> tuple[list, list]:
+    """The step loop's callees and their argument types for its arguments ``args`` (those
+    of :func:`~slabtrack.solver.kernel.run_steps`): ``(helper, here)``, two lists of
+    ``(module, function, argument types)``: the recorder of the moments in the helper,
+    about as much work as all the others."""
+    _, _, track, motion, _, contact, state, recorder, moments = args
+    f8, i8, flag = types.float64, types.int64, types.boolean
+    vector = typeof(np.zeros(1))  # the loop's work arrays
+    index = typeof(np.zeros(1, dtype=np.int64))
+    state_t, band_t = typeof(state), typeof(track.band)
+    helper = [
+        ("slabtrack.solver.recording", "record_moments",
+         (state_t, vector, f8, f8, typeof(motion), typeof(moments),
+          typeof(recorder.deflection_idx), typeof(recorder.envelope), i8, flag)),
+    ]  # fmt: skip
+    here = [
+        ("slabtrack.solver.recording", "record_state",
+         (state_t, vector, f8, typeof(recorder), i8, flag)),
+        ("slabtrack.solver.grouped", "forward_grouped", (band_t, *[vector] * 4)),
+        ("slabtrack.solver.grouped", "back_grouped_update",
+         (band_t, vector, vector, vector, vector, typeof(track.newmark))),
+        ("slabtrack.solver.banded", "forward_substitution_decaying",
+         (typeof(track.factor), vector, index, vector, f8)),
+        ("slabtrack.solver.kernel", "solve_contact",
+         (vector, vector, typeof(np.zeros((1, 1))), f8, f8, typeof(contact.max_iter),
+          typeof(np.zeros((1, 1))), vector, vector, vector)),
+        ("slabtrack.solver.kernel", "_add_point_force",
+         (vector, f8, f8, f8, typeof(track.rail_el), vector)),
+        ("slabtrack.solver.kernel", "_foundation_force",
+         (vector, vector, typeof(track.foundation_k), typeof(track.foundation_c), types.intp)),
+    ]  # fmt: skip
+    return helper, here
+
+
+def compile_callees(signatures: list) -> None:
+    """Compile each ``(module, function, argument types)`` (and cache it)."""
+    for module, name, argtypes in signatures:
+        getattr(import_module(module), name).compile(argtypes)
+
+
+def compile_on_two_cores(args: tuple) -> None:
+    """Compile the step loop's callees for ``args``, half in a helper process; the step
+    loop's first call then compiles only itself."""
+    helper, here = callee_signatures(args)
+    try:
+        process = subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
+                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        process.stdin.write(pickle.dumps(helper))
+        process.stdin.close()
+    except (OSError, pickle.PicklingError):  # no second process: compile it all here
+        process = None
+        here = helper + here
+    compile_callees(here)
+    if process is not None:
+        try:
+            process.wait(timeout=HELPER_TIMEOUT)
+        except subprocess.TimeoutExpired:
+            process.kill()
+
+
+if __name__ == "__main__":  # the helper: compile what the parent sends on stdin
+    compile_callees(pickle.loads(sys.stdin.buffer.read()))
