@@ -730,7 +730,8 @@ def test_track_response_rejects_positions_off_the_track(forces, responses):
 def test_track_responses_are_reused_only_for_the_same_track():
     """A sweep's cases share their reference track: the response is solved once per track
     and inputs (kept read-only), and a change to any track key, or to the inputs, solves
-    anew; the vehicle does not enter."""
+    anew; the vehicle does not enter, nor do the slab and bearings of a direct fixation
+    track, which has neither."""
     from slabtrack.isolation import response
 
     cfg = slabtrack.load_config(preset="paper")
@@ -747,3 +748,8 @@ def test_track_responses_are_reused_only_for_the_same_track():
         response._RESPONSES.clear()
         fresh = track_response(cfg.with_updates(changed), *inputs)
         np.testing.assert_array_equal(fresh.rail, other.rail)
+    direct = cfg.with_updates({"track.type": "direct_fixation"})
+    shared = track_response(direct, f, x)
+    for changed in ({"bearings.stiffness": 60e6}, {"slab.thickness": 0.25}):
+        assert track_response(direct.with_updates(changed), f, x) is shared
+    assert track_response(direct.with_updates({"pads.stiffness": 30e6}), f, x) is not shared

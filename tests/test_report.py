@@ -173,8 +173,11 @@ def test_validate_cli_prints_units_and_writes(small_validation, tmp_path, capsys
 
 def test_run_validation_keeps_its_signature_for_scripts(small_validation, tmp_path, monkeypatch):
     from slabtrack import validation
+    from slabtrack.validation import output
 
-    monkeypatch.setattr(validation, "compute_validation", lambda *a: small_validation)
+    # where run_validation looks it up (patched on the package only, the validation ran
+    # again and its wall time, in the last line, could differ by a second)
+    monkeypatch.setattr(output, "compute_validation", lambda *a: small_validation)
     echoed = []
     assert validation.run_validation(tmp_path, [0.0], 0.5, 1, echoed.append) is True
     assert echoed[:-1] == validation.validation_lines(small_validation)

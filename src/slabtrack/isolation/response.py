@@ -16,7 +16,7 @@ invert from the support layer (bearings, or pads for direct fixation):
 
 from __future__ import annotations
 
-import json
+import hashlib
 from collections import OrderedDict
 from dataclasses import dataclass
 from typing import Any, NamedTuple
@@ -134,12 +134,13 @@ def track_response(
     -------
     TrackResponse
     """
-    key = _cache_key(cfg, frequency, force_positions, response_positions, density)
+    setup = _response_setup(cfg, frequency, force_positions, response_positions, track,
+                            density)  # fmt: skip
+    key = _cache_key(setup)
     if key in _RESPONSES:
         _RESPONSES.move_to_end(key)
         return _RESPONSES[key]
-    response = _track_response(cfg, frequency, force_positions, response_positions, track,
-                               density)  # fmt: skip
+    response = _track_response(setup, density)
     for value in vars(response).values():  # shared by later calls: nobody may change it
         if isinstance(value, np.ndarray):
             value.setflags(write=False)
@@ -152,29 +153,38 @@ def track_response(
 _RESPONSES: OrderedDict = OrderedDict()
 """The last few track responses of this process, by :func:`_cache_key`: the cases of a
 sweep share their reference track (and, varying the vehicle only, the slab track), whose
-response would otherwise be solved again for each (a third of a Table 3 case's
+response would otherwise be solved again for each (half of a Table 3 case's
 frequency-domain analysis)."""
 _CACHE_SIZE = 4
 
-_NOT_TRACK = {"vehicle", "contact", "irregularity", "solver", "output", "isolation",
-              "receiver"}  # fmt: skip
-"""Configuration sections the track's response does not depend on."""
+
+def _cache_key(setup: _ResponseSetup) -> bytes:
+    """A digest of everything the solve and the response are made of: the band matrices,
+    the load, reading and foundation rows, the frequencies and positions, bit for bit.  Two
+    configurations that assemble the same track (a direct fixation reference under slabs of
+    any thickness, say) share one response."""
+    track = setup.track
+    parts = [*setup.bands, setup.rhs, setup.frequency, setup.force_x, setup.response_x,
+             track.foundation_stiffness, track.foundation_damping, track.soil_stiffness,
+             track.soil_damping, *map(np.asarray, setup.support)]  # fmt: skip
+    for rows in (setup.rail_rows, setup.slab_rows, setup.invert_rows):
+        parts += [] if rows is None else [rows.data, rows.indices, rows.indptr]
+    parts += [] if setup.invert_x is None else [setup.invert_x]
+    digest = hashlib.blake2b(digest_size=32)
+    for part in parts:
+        part = np.ascontiguousarray(part)
+        digest.update(f"{part.dtype.str}{part.shape};".encode())
+        digest.update(part.tobytes())
+    digest.update(b"density" if setup.invert_rows is not None else b"")
+    return digest.digest()
 
 
-def _cache_key(cfg, frequency, force_positions, response_positions, density):  # noqa: ANN001, ANN202
-    """What a track response depends on: the track's sections of ``cfg`` and the inputs."""
-    sections = json.dumps(cfg.model_dump(mode="json", exclude=_NOT_TRACK), sort_keys=True)
-    arrays = tuple(None if a is None else np.asarray(a, dtype=float).tobytes()
-                   for a in (frequency, force_positions, response_positions))  # fmt: skip
-    return sections, arrays, bool(density)
-
-
-def _track_response(cfg, frequency, force_positions, response_positions, track, density):  # noqa: ANN001, ANN202
+def _track_response(setup: _ResponseSetup, density: bool) -> TrackResponse:
     """:func:`track_response`, solved."""
     from slabtrack.solver.harmonic import solve_frequencies
 
     track, f, xf, xr, bw, (kb, cb, mb), rhs, rail_rows, slab_rows, (k_s, c_s), x_inv, inv_rows = (
-        _response_setup(cfg, frequency, force_positions, response_positions, track, density))
+        setup)
     omega = 2 * np.pi * f
     g = sp.csr_matrix(np.stack([track.foundation_stiffness, track.foundation_damping,
                                 track.soil_stiffness, track.soil_damping]))  # fmt: skip

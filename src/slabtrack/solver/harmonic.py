@@ -54,8 +54,11 @@ import scipy.linalg
 import scipy.sparse as sp
 from numba import njit
 
-LANES = 32
-"""Frequencies factorised together (at most)."""
+LANES = 64
+"""Frequencies factorised together (at most): the more, the less the loop over the rows
+costs per frequency (measured on the paper's track at 2901 frequencies: 8 lanes 150 ms, 16
+lanes 101 ms, 32 lanes 72 to 80 ms, 64 lanes 64 ms, 128 lanes 64 ms; the results are the
+same bit for bit, each lane's arithmetic being its own)."""
 
 MIN_LANES = 8
 """Frequencies factorised together (at least)."""
