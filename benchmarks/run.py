@@ -215,7 +215,10 @@ def sweep() -> dict:
 def sweep_case(repeats: int) -> dict:
     """Where one sweep case's time goes (``studies.run.run_case`` on the base case, stage
     by stage, medians): configuration, matrices and static start, the step loop, the run's
-    record (dataset, metrics), the isolation metrics (the frequency-domain analysis)."""
+    record (dataset, metrics), the isolation metrics (the frequency-domain analysis).  Each
+    case has its own bearing stiffness, as the cases of a sweep have their own slab track
+    (whose harmonic response is solved anew) and share the reference track (solved once
+    in the process, here in the warm-up)."""
     import warnings
 
     from slabtrack.config.simulation import validate
@@ -223,12 +226,14 @@ def sweep_case(repeats: int) -> dict:
     from slabtrack.studies.run import _analysis_metrics
 
     data = slabtrack.load_config(preset="paper").model_dump(mode="json")
+    stiffness = data["bearings"]["stiffness"]
     stages: dict[str, list[float]] = {k: [] for k in (
         "configuration", "matrices_and_static_start", "step_loop", "record",
         "isolation_metrics")}  # fmt: skip
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         for i in range(repeats + 1):
+            data["bearings"]["stiffness"] = stiffness * (1.0 + 0.01 * i)
             marks = [time.perf_counter()]
             cfg = validate(data)
             marks.append(time.perf_counter())

@@ -16,6 +16,7 @@ from slabtrack.isolation.force_density import (
     force_density_level,
     welch_dof,
 )
+from slabtrack.isolation.response import Memo, digest
 from slabtrack.results.dataset import labelled
 from slabtrack.spectra.bands import band_power
 from slabtrack.spectra.levels import level_db, summed_level_difference
@@ -164,7 +165,13 @@ def infinite_receptance(cfg, frequency: np.ndarray) -> np.ndarray:  # noqa: ANN0
     per-metre values (:func:`slabtrack.analytic.stack_receptance`)."""
     from slabtrack.analytic.stack import stack_of, stack_receptance
 
-    return stack_receptance(stack_of(cfg), frequency).rail[:, 0]
+    stack = stack_of(cfg)
+    return _INFINITE.get_or_compute(digest(stack, np.asarray(frequency, dtype=float)),
+                                    lambda: stack_receptance(stack, frequency).rail[:, 0])
+
+
+_INFINITE = Memo(4)
+"""The last few infinite-track receptances (read-only): a sweep's reference track's."""
 
 
 def _force_density(case: IsolationCase, preds: dict, power: dict) -> dict[str, xr.Variable]:

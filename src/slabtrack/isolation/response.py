@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import hashlib
 from collections import OrderedDict
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -136,26 +137,50 @@ def track_response(
     """
     setup = _response_setup(cfg, frequency, force_positions, response_positions, track,
                             density)  # fmt: skip
-    key = _cache_key(setup)
-    if key in _RESPONSES:
-        _RESPONSES.move_to_end(key)
-        return _RESPONSES[key]
-    response = _track_response(setup, density)
-    for value in vars(response).values():  # shared by later calls: nobody may change it
-        if isinstance(value, np.ndarray):
-            value.setflags(write=False)
-    _RESPONSES[key] = response
-    if len(_RESPONSES) > _CACHE_SIZE:
-        _RESPONSES.popitem(last=False)
-    return response
+    return _RESPONSES.get_or_compute(_cache_key(setup), lambda: _track_response(setup, density))
 
 
-_RESPONSES: OrderedDict = OrderedDict()
+def digest(*parts: Any) -> bytes:
+    """A digest of arrays (dtype, shape and bytes) and of the text of anything else."""
+    out = hashlib.blake2b(digest_size=32)
+    for part in parts:
+        if isinstance(part, np.ndarray):
+            part = np.ascontiguousarray(part)
+            out.update(f"{part.dtype.str}{part.shape};".encode())
+            out.update(part.tobytes())
+        else:
+            out.update(f"{part!r};".encode())
+    return out.digest()
+
+
+class Memo(OrderedDict):
+    """The last ``size`` results of a frequency-domain computation in this process, by a
+    digest of its inputs, read-only (later calls share them: nobody may change one)."""
+
+    def __init__(self, size: int):
+        super().__init__()
+        self.size = size
+
+    def get_or_compute(self, key: bytes, compute: Callable[[], Any]) -> Any:
+        """The result stored under ``key``, else ``compute()``, stored."""
+        if key in self:
+            self.move_to_end(key)
+            return self[key]
+        value = compute()
+        for array in vars(value).values() if hasattr(value, "__dict__") else (value,):
+            if isinstance(array, np.ndarray):
+                array.setflags(write=False)
+        self[key] = value
+        if len(self) > self.size:
+            self.popitem(last=False)
+        return value
+
+
+_RESPONSES = Memo(4)
 """The last few track responses of this process, by :func:`_cache_key`: the cases of a
 sweep share their reference track (and, varying the vehicle only, the slab track), whose
 response would otherwise be solved again for each (half of a Table 3 case's
 frequency-domain analysis)."""
-_CACHE_SIZE = 4
 
 
 def _cache_key(setup: _ResponseSetup) -> bytes:
@@ -168,15 +193,8 @@ def _cache_key(setup: _ResponseSetup) -> bytes:
              track.foundation_stiffness, track.foundation_damping, track.soil_stiffness,
              track.soil_damping, *map(np.asarray, setup.support)]  # fmt: skip
     for rows in (setup.rail_rows, setup.slab_rows, setup.invert_rows):
-        parts += [] if rows is None else [rows.data, rows.indices, rows.indptr]
-    parts += [] if setup.invert_x is None else [setup.invert_x]
-    digest = hashlib.blake2b(digest_size=32)
-    for part in parts:
-        part = np.ascontiguousarray(part)
-        digest.update(f"{part.dtype.str}{part.shape};".encode())
-        digest.update(part.tobytes())
-    digest.update(b"density" if setup.invert_rows is not None else b"")
-    return digest.digest()
+        parts += ["no rows"] if rows is None else [rows.data, rows.indices, rows.indptr]
+    return digest(*parts, "no density" if setup.invert_x is None else setup.invert_x)
 
 
 def _track_response(setup: _ResponseSetup, density: bool) -> TrackResponse:

@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from slabtrack.isolation.response import frequencies
+from slabtrack.isolation.response import Memo, digest, frequencies
 from slabtrack.vehicle import VehicleModel
 
 
@@ -32,11 +32,21 @@ def vehicle_receptance(vehicle: VehicleModel, frequency: ArrayLike) -> np.ndarra
     Entry (j, k) is the downward displacement of wheelset j per unit downward
     force on wheelset k (a free wheelset: -1 / (Mw w^2)).
     """
-    omega = 2 * np.pi * frequencies(frequency)
+    f = frequencies(frequency)
     w = vehicle.wheel_dofs
-    om = omega[:, None, None]
-    dyn = vehicle.stiffness + 1j * om * vehicle.damping - om**2 * vehicle.mass
-    return np.linalg.inv(dyn)[:, w[:, None], w[None, :]]
+
+    def solve() -> np.ndarray:
+        om = 2 * np.pi * f[:, None, None]
+        dyn = vehicle.stiffness + 1j * om * vehicle.damping - om**2 * vehicle.mass
+        return np.linalg.inv(dyn)[:, w[:, None], w[None, :]]
+
+    key = digest(vehicle.stiffness, vehicle.damping, vehicle.mass, w, f)
+    return _RECEPTANCES.get_or_compute(key, solve)
+
+
+_RECEPTANCES = Memo(4)
+"""The last few vehicle receptances (read-only): the same vehicle runs on both tracks of
+an isolation analysis, and on every case of a sweep that varies the track."""
 
 
 def roughness_forces(
