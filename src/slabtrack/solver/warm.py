@@ -72,12 +72,17 @@ def compile_on_two_cores(args: tuple) -> None:
     """Compile the step loop's callees for ``args``, half in a helper process; the step
     loop's first call then compiles only itself."""
     helper, here = callee_signatures(args)
+    process = None
     try:
+        message = pickle.dumps(helper)
         process = subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        process.stdin.write(pickle.dumps(helper))
+        process.stdin.write(message)
         process.stdin.close()
-    except (OSError, pickle.PicklingError):  # no second process: compile it all here
+    except Exception:  # noqa: BLE001 - no second process (or it died): compile it all here
+        if process is not None:
+            process.kill()
+            process.wait()
         process = None
         here = helper + here
     compile_callees(here)

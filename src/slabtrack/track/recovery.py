@@ -27,6 +27,7 @@ or a discrete support the shear is the value just ahead of it (x+).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -80,6 +81,14 @@ class ElementMatrices:
     damping: np.ndarray
     mass: np.ndarray
     supports: list
+
+    @cached_property
+    def support_columns(self) -> tuple[np.ndarray, ...] | None:
+        """The discrete supports of all elements as columns, in element then slot order:
+        element, slot in it, s [m], layer, spacing [m], stretch; None when there are none."""
+        slots = [(e, j, *support) for e, supports in enumerate(self.supports)
+                 for j, support in enumerate(supports)]  # fmt: skip
+        return tuple(np.array(column) for column in zip(*slots, strict=True)) if slots else None
 
 
 def _slot(beam: str | None) -> slice | None:
@@ -257,20 +266,12 @@ def recovery_operators(
     return RecoveryOperators(el.dofs[element], weights, element, local)
 
 
-def _support_columns(el: ElementMatrices) -> tuple[np.ndarray, ...] | None:
-    """The discrete supports of all elements (``el.supports``) as columns, in element then
-    slot order: element, slot in it, s [m], layer, spacing [m], stretch; None when none."""
-    slots = [(e, j, *support) for e, supports in enumerate(el.supports)
-             for j, support in enumerate(supports)]  # fmt: skip
-    return tuple(np.array(column) for column in zip(*slots, strict=True)) if slots else None
-
-
 def _add_supports_behind(weights, el, element, local, stretches, le):  # noqa: ANN001, ANN202
     """Add to ``weights`` the discrete supports behind each point (``a <= s`` in its
     element): their reactions' moments ``(s - a) g . u`` and shears, all point-support
     pairs in one pass per rail/slab and u/v, in the pairs' order (the sums of a loop over
     the points and their supports, bit for bit)."""
-    columns = _support_columns(el)
+    columns = el.support_columns
     if columns is None:
         return
     of_element, _, s_at, s_layer, s_spacing, s_stretch = columns
@@ -447,7 +448,7 @@ def moving_point_operators(
     n_sup = max(1, max(len(s) for s in el.supports))
     sup_a = np.full((n_el, n_sup), np.inf)
     sup_g = np.zeros((n_el, n_sup, 3, width))
-    columns = _support_columns(el)
+    columns = el.support_columns
     if columns is not None:
         element, slot, at, layer_of, spacing, stretch_of = columns
         for layer, index in set(zip(layer_of.tolist(), stretch_of.tolist(), strict=True)):
