@@ -54,8 +54,9 @@ class GroupedBand(NamedTuple):
     kind: np.ndarray
     """Kind of each group, (groups,)."""
     panel_v: np.ndarray
-    """Rows of A over the panel's columns, (kinds, 4, width): ``[p, r, c]`` is
-    ``A[i0 + r, i0 + panel_offset + c]``."""
+    """Rows of A over the panel's columns, (kinds, width, 4): ``[p, c, r]`` is
+    ``A[i0 + r, i0 + panel_offset + c]`` (column by column, the four rows side by side in
+    the vector lanes, as the coupling blocks: no horizontal sums)."""
     panel_a: np.ndarray
     """The same for B."""
     panel_offset: int
@@ -172,8 +173,8 @@ def grouped_band(factor_rows: np.ndarray, on_v: sp.spmatrix, on_a: sp.spmatrix,
     _, n1 = _trim(bnext, 1)
     return GroupedBand(
         kind=kind,
-        panel_v=np.ascontiguousarray(pv[:, :, c0:c1]),
-        panel_a=np.ascontiguousarray(pa[:, :, c0:c1]), panel_offset=c0 - bw,
+        panel_v=np.ascontiguousarray(np.swapaxes(pv[:, :, c0:c1], 1, 2)),
+        panel_a=np.ascontiguousarray(np.swapaxes(pa[:, :, c0:c1], 1, 2)), panel_offset=c0 - bw,
         forward_diag=fdiag, forward_prev=np.ascontiguousarray(fprev[:, p0:]),
         prev_offset=p0 - bw, back_diag=bdiag, back_next=np.ascontiguousarray(bnext[:, :n1]),
         foundation_k=fk, foundation_c=fc,
@@ -204,7 +205,7 @@ def forward_grouped(band, v, a, loads, z):  # noqa: ANN001, ANN201
         band.forward_prev  # fmt: skip
     p_off, f_off = band.panel_offset, band.prev_offset
     size = kind.shape[0] * GROUP
-    wc, wf = pv.shape[2], fprev.shape[1]
+    wc, wf = pv.shape[1], fprev.shape[1]
     fv, fa, fd, fp = pv.reshape(-1), pa.reshape(-1), fdiag.reshape(-1), fprev.reshape(-1)
     window_v, window_a, window_y = np.zeros(wc), np.zeros(wc), np.zeros(max(wf, 1))
     uwc, uwf = uintp(wc), uintp(wf)
@@ -221,22 +222,12 @@ def forward_grouped(band, v, a, loads, z):  # noqa: ANN001, ANN201
                 window_a[c] = a[lo + c] if inside else 0.0
             sv, sa, b = window_v, window_a, uintp(0)
         o = p * uwc * _U[4]
-        o1 = o + uwc
-        o2 = o1 + uwc
-        o3 = o2 + uwc
-        s0, s1, s2, s3 = loads[iu], loads[iu + _U[1]], loads[iu + _U[2]], loads[iu + _U[3]]
-        e0 = e1 = e2 = e3 = 0.0  # B a apart from A v: two chains of additions, not one
-        for c in range(uwc):
-            vc, ac = sv[b + c], sa[b + c]
-            s0 += fv[o + c] * vc
-            s1 += fv[o1 + c] * vc
-            s2 += fv[o2 + c] * vc
-            s3 += fv[o3 + c] * vc
-            e0 += fa[o + c] * ac
-            e1 += fa[o1 + c] * ac
-            e2 += fa[o2 + c] * ac
-            e3 += fa[o3 + c] * ac
-        s0, s1, s2, s3 = s0 + e0, s1 + e1, s2 + e2, s3 + e3
+        s0, s1, s2, s3 = _coupling_product(fv, o, sv, b, uwc)  # A v, B a: two chains
+        e0, e1, e2, e3 = _coupling_product(fa, o, sa, b, uwc)
+        s0 = loads[iu] + s0 + e0
+        s1 = loads[iu + _U[1]] + s1 + e1
+        s2 = loads[iu + _U[2]] + s2 + e2
+        s3 = loads[iu + _U[3]] + s3 + e3
         lo = i0 + f_off
         if lo >= 0:
             sy, b = z, uintp(lo)

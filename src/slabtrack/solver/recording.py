@@ -74,6 +74,8 @@ class MomentRecorder(NamedTuple):
     """Work: the current values at the sensors, (sensors, 4)."""
     corrections: np.ndarray
     """Work: load terms of the node moments, zero between calls, (n_nodes,)."""
+    node_moments: np.ndarray
+    """Work: the rail and slab moments at the nodes, (2, n_nodes)."""
     load_x: np.ndarray
     """Work: current positions of the point loads on the rail."""
     load_p: np.ndarray
@@ -215,7 +217,7 @@ def _recover_points(u, v, a, ops, lx, lp, n_loads, length, n_el, out, shape):  #
 
 @njit(cache=True, inline="always", fastmath={"reassoc", "contract"})
 def _update_equilibrium_envelopes(u, v, a, deflection_idx, nodes, lx, lp, n_loads, length, env,
-                                  menv, corr, shape):  # noqa: ANN001, ANN202 # fmt: skip
+                                  menv, corr, moments, shape):  # noqa: ANN001, ANN202 # fmt: skip
     """Max and min over time, at every node, of rail and slab w (into ``env``) and of the
     rail and slab moments from element equilibrium (into ``menv``, 4 rows).
 
@@ -230,7 +232,9 @@ def _update_equilibrium_envelopes(u, v, a, deflection_idx, nodes, lx, lp, n_load
     fewer operations), ``fast`` per node and ``coefficients`` = (K1[1], K2[1], S[1]
     (4 each), k1, c1, m1, k2, c2, m2), S the unit layer matrix.
     ``corr`` (n_nodes) is zero on entry and on return: the load terms of the rail
-    moment, node by node.
+    moment, node by node.  The moments go to ``moments`` (2, n_nodes) first and into the
+    envelopes after, in loops of their own over the nodes, which run in the vector lanes
+    (the extremes had cost as much as the moments, node by node).
     """
     idx, table, which, local = nodes.dofs, nodes.table, nodes.which, nodes.local
     of_element, base, fast, cf = nodes.of_element, nodes.base, nodes.fast, nodes.coefficients
@@ -292,16 +296,17 @@ def _update_equilibrium_envelopes(u, v, a, deflection_idx, nodes, lx, lp, n_load
                 mr += table[w, 0, d] * ui + table[w, 1, d] * vi + table[w, 2, d] * ai
                 ms += table[w, 3, d] * ui + table[w, 4, d] * vi + table[w, 5, d] * ai
         corr[j] = 0.0
-        menv[0, j] = max(menv[0, j], mr)
-        menv[1, j] = min(menv[1, j], mr)
-        menv[2, j] = max(menv[2, j], ms)
-        menv[3, j] = min(menv[3, j], ms)
-        w1 = u[deflection_idx[0, j]]
-        env[0, j] = max(env[0, j], w1)
-        env[1, j] = min(env[1, j], w1)
-        w2 = u[deflection_idx[1, j]]
-        env[2, j] = max(env[2, j], w2)
-        env[3, j] = min(env[3, j], w2)
+        moments[0, j] = mr
+        moments[1, j] = ms
+    for b in range(2):
+        for j in range(n_nodes):
+            m = moments[b, j]
+            menv[2 * b, j] = max(menv[2 * b, j], m)
+            menv[2 * b + 1, j] = min(menv[2 * b + 1, j], m)
+        for j in range(n_nodes):
+            w = u[deflection_idx[b, j]]
+            env[2 * b, j] = max(env[2 * b, j], w)
+            env[2 * b + 1, j] = min(env[2 * b + 1, j], w)
 
 
 @njit(cache=True, inline="always", fastmath={"reassoc", "contract"})
@@ -410,7 +415,8 @@ def record_moments(state, force, t, length, motion, rec, deflection_idx, envelop
                   rec.under_extremes, rec.sensor_x, rec.window, rec.passing, sample, sampled)
     if rec.equilibrium:
         _update_equilibrium_envelopes(u, v, a, deflection_idx, rec.nodes, lx, lp, n_loads, length,
-                                      envelope, rec.envelope, rec.corrections, shape)  # fmt: skip
+                                      envelope, rec.envelope, rec.corrections,
+                                      rec.node_moments, shape)  # fmt: skip
 
 
 @njit(cache=True)

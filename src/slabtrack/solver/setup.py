@@ -172,6 +172,7 @@ def moment_recorder(cfg: SimulationConfig, track: TrackModel, n_samples: int, n_
         extremes=np.tile(bounds[:, :, None], (1, 4, ns)),
         envelope=np.tile(bounds, (2, track.n_elements + 1)),
         values=np.zeros((ns, 4)), corrections=np.zeros(track.n_elements + 1),
+        node_moments=np.zeros((2, track.n_elements + 1)),
         load_x=np.zeros(max(n_loads, 1)), load_p=np.zeros(max(n_loads, 1)),
         shape=np.zeros(4), moving=_moving_points(cfg, track, elements),
         under=np.full((n_samples, 2, n_loads), np.nan),
