@@ -31,6 +31,12 @@ def _time(func, repeats: int) -> float:
     return statistics.median(times)
 
 
+def _solved(cfg, f, x, track):  # noqa: ANN001, ANN202
+    """track_response solved anew (not the response kept from the previous repeat)."""
+    fd._RESPONSES.clear()
+    return fd.track_response(cfg, f, x, x, track=track)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=7)
@@ -43,7 +49,7 @@ def main() -> None:
     x = np.append(wheel_positions(cfg), cfg.sensors[0])
     new, old = [], []
     for _ in range(args.repeats):  # interleaved: the machine is shared and noisy
-        new.append(_time(lambda: fd.track_response(cfg, f, x, x, track=track), 1))
+        new.append(_time(lambda: _solved(cfg, f, x, track), 1))
         old.append(_time(lambda: fd._track_response_loop(cfg, f, x, x, track=track), 1))
     t_new, t_old = statistics.median(new), statistics.median(old)
     print(f"base case, {track.n_dofs} DOFs, {f.size} frequencies, {x.size} forces")
@@ -53,8 +59,7 @@ def main() -> None:
         c = cfg.with_updates({"track.length": length})
         tr = fd._assemble(c)
         xs = x * length / cfg.track.length
-        t = _time(lambda c=c, tr=tr, xs=xs: fd.track_response(c, f, xs, xs, track=tr),
-                  args.repeats)  # fmt: skip
+        t = _time(lambda c=c, tr=tr, xs=xs: _solved(c, f, xs, tr), args.repeats)
         print(f"  kernel, {length:6.0f} m, {tr.n_dofs:6d} DOFs: {t:.3f} s, "
               f"{1e9 * t / f.size / tr.n_dofs:.1f} ns per DOF and frequency")  # fmt: skip
 

@@ -169,6 +169,7 @@ def test_distinct_rows_are_numpy_unique_rows(seed):
         assert np.array_equal(rows.reshape(len(rows), -1)[first], sets)
         assert np.array_equal(first, numpy_first)
         assert np.array_equal(which, numpy_which.ravel())
+    assert [len(x) for x in distinct_rows(np.zeros((0, 3, 2)))] == [0, 0]
 
 
 def test_decaying_forward_substitution_is_exact_to_rounding():

@@ -16,7 +16,9 @@ invert from the support layer (bearings, or pads for direct fixation):
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
+import threading
 from collections import OrderedDict
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -141,16 +143,37 @@ def track_response(
 
 
 def digest(*parts: Any) -> bytes:
-    """A digest of arrays (dtype, shape and bytes) and of the text of anything else."""
+    """A digest of arrays (dtype, shape and bytes) and of plain values (numbers, text,
+    None, and tuples or frozen dataclasses of those: their ``repr``, exact for floats).
+
+    Raises
+    ------
+    TypeError
+        For anything else, whose ``repr`` may round (an array inside a list, say).
+    """
     out = hashlib.blake2b(digest_size=32)
     for part in parts:
         if isinstance(part, np.ndarray):
             part = np.ascontiguousarray(part)
             out.update(f"{part.dtype.str}{part.shape};".encode())
             out.update(part.tobytes())
-        else:
+        elif _plain(part):
             out.update(f"{part!r};".encode())
+        else:
+            raise TypeError(f"digest: {type(part).__name__} is neither an array nor plain")
     return out.digest()
+
+
+def _plain(value: Any) -> bool:
+    """Whether ``repr(value)`` holds all of it: numbers, text, None, and tuples or frozen
+    dataclasses of such values."""
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return True
+    if isinstance(value, tuple):
+        return all(_plain(v) for v in value)
+    if dataclasses.is_dataclass(value) and value.__dataclass_params__.frozen:
+        return all(_plain(getattr(value, f.name)) for f in dataclasses.fields(value))
+    return False
 
 
 class Memo(OrderedDict):
@@ -160,19 +183,23 @@ class Memo(OrderedDict):
     def __init__(self, size: int):
         super().__init__()
         self.size = size
+        self.lock = threading.Lock()  # a worker may run cases in threads
 
     def get_or_compute(self, key: bytes, compute: Callable[[], Any]) -> Any:
-        """The result stored under ``key``, else ``compute()``, stored."""
-        if key in self:
-            self.move_to_end(key)
-            return self[key]
+        """The result stored under ``key``, else ``compute()``, stored (its arrays, which
+        must be its own, made read-only)."""
+        with self.lock:
+            if key in self:
+                self.move_to_end(key)
+                return self[key]
         value = compute()
         for array in vars(value).values() if hasattr(value, "__dict__") else (value,):
             if isinstance(array, np.ndarray):
                 array.setflags(write=False)
-        self[key] = value
-        if len(self) > self.size:
-            self.popitem(last=False)
+        with self.lock:
+            self[key] = value
+            while len(self) > self.size:
+                self.popitem(last=False)
         return value
 
 
@@ -247,10 +274,11 @@ def _response_setup(cfg, frequency, force_positions, response_positions, track, 
     from slabtrack.solver.banded import bandwidth
 
     track = track or _assemble(cfg)
-    f = frequencies(frequency)
-    xf = _positions(force_positions, cfg.track.length, "force")
+    # copies: the response keeps them, read-only, and the caller's arrays stay theirs
+    f = frequencies(frequency).copy()
+    xf = _positions(force_positions, cfg.track.length, "force").copy()
     xr = xf if response_positions is None else _positions(
-        response_positions, cfg.track.length, "response")  # fmt: skip
+        response_positions, cfg.track.length, "response").copy()  # fmt: skip
     bw = bandwidth(abs(track.stiffness) + abs(track.mass) + abs(track.damping))
     bands = tuple(_band_storage(a, bw) for a in (track.stiffness, track.damping, track.mass))
     rhs = np.stack([track.point_vector(x) for x in xf], axis=1)

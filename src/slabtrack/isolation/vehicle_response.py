@@ -30,7 +30,8 @@ def vehicle_receptance(vehicle: VehicleModel, frequency: ArrayLike) -> np.ndarra
     """Wheel-DOF block of ``(K_v + i w C_v - w^2 M_v)^-1`` [m/N], shape (nf, nw, nw).
 
     Entry (j, k) is the downward displacement of wheelset j per unit downward
-    force on wheelset k (a free wheelset: -1 / (Mw w^2)).
+    force on wheelset k (a free wheelset: -1 / (Mw w^2)).  The array is read-only: it is
+    kept for later calls with the same vehicle and frequencies.
     """
     f = frequencies(frequency)
     w = vehicle.wheel_dofs

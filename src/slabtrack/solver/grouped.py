@@ -97,9 +97,9 @@ def distinct_rows(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     which : ndarray of int64
         The set of each row.
     """
-    flat = keys.reshape(len(keys), -1)
-    if len(flat) == 0:
+    if len(keys) == 0:
         return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    flat = keys.reshape(len(keys), -1)
     starts = np.flatnonzero(np.concatenate([[True], np.any(flat[1:] != flat[:-1], axis=1)]))
     _, first, of_run = np.unique(flat[starts], axis=0, return_index=True,
                                  return_inverse=True)  # fmt: skip

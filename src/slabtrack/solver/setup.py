@@ -76,16 +76,15 @@ def _factored_nodes(cfg, table, which, base, local) -> tuple[np.ndarray, np.ndar
 
 
 def _distinct_rows(weights: np.ndarray, digits: int = 13) -> tuple[np.ndarray, np.ndarray]:
-    """The distinct weight sets among ``weights`` (n, ...) and the set of each row.
+    """The first row of each distinct weight set among ``weights`` (n, ...) and the set of
+    each row (:func:`~slabtrack.solver.grouped.distinct_rows`).
 
     Rows equal to ``digits`` significant digits of their largest entry count as one
     (a regular mesh repeats the same element, up to rounding in the positions)."""
     flat = weights.reshape(len(weights), -1)
     scale = np.abs(flat).max(axis=1, keepdims=True)
     scale[scale == 0] = 1.0
-    key = np.round(flat / scale, digits) * scale
-    first, which = distinct_rows(key)
-    return np.ascontiguousarray(weights[first]), which
+    return distinct_rows(np.round(flat / scale, digits) * scale)
 
 
 def _moving_points(cfg: SimulationConfig, track: TrackModel, elements) -> MovingPoints:  # noqa: ANN001
@@ -97,9 +96,7 @@ def _moving_points(cfg: SimulationConfig, track: TrackModel, elements) -> Moving
     arms = np.where(np.isinf(ops.support_a), -1.0, ops.support_a) * scale[:, None]
     key = np.concatenate([ops.table.reshape(n_el, -1), ops.support_g.reshape(n_el, -1),
                           arms], axis=1)  # fmt: skip
-    _, which = _distinct_rows(key)
-    first = np.zeros(which.max() + 1, dtype=np.int64)
-    first[which[::-1]] = np.arange(n_el)[::-1]  # the first element of each set
+    first, which = _distinct_rows(key)  # the first element of each set, the set of each
     return MovingPoints(np.where(ops.dofs < 0, track.n_dofs, ops.dofs),
                         np.ascontiguousarray(ops.table[first]).ravel(), which,
                         np.ascontiguousarray(ops.support_a[first]),
@@ -149,7 +146,8 @@ def moment_recorder(cfg: SimulationConfig, track: TrackModel, n_samples: int, n_
     node_dofs = np.take_along_axis(node_dofs, order, axis=1)
     node_w = np.take_along_axis(nodes.weights[:, :2], order[:, None, None, :], axis=3)
     width = node_dofs.shape[1]  # 8, or 12 on a beam invert
-    table, which = _distinct_rows(node_w.reshape(len(node_dofs), 6, width))
+    first, which = _distinct_rows(node_w.reshape(len(node_dofs), 6, width))
+    table = np.ascontiguousarray(node_w.reshape(len(node_dofs), 6, width)[first])
     consecutive = np.all(node_dofs == node_dofs[:, :1] + np.arange(width), axis=1)
     base = np.where(consecutive, node_dofs[:, 0], -1)
     of_element = -np.ones((track.n_elements, 2), dtype=np.int64)

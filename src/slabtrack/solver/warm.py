@@ -4,18 +4,20 @@ numba compiles :func:`~slabtrack.solver.kernel.run_steps` on the first run after
 install (its on-disk cache then serves every later run).  Its callees are separate
 functions, each compiled and cached on its own before the loop that calls them, and a
 second process can compile some of them while this one compiles the others: the
-recorder of the moments from element equilibrium (a quarter of the work) goes to a helper
+recorder of the moments from element equilibrium (a third of the callees' work) goes to a helper
 process, the band solves, the contact and the other recorder are compiled here, and the
 step loop itself, compiled last, finds them all in the cache.
 
 Each callee is compiled for the argument types the step loop calls it with, read here
 from the loop's own arguments (:func:`callee_signatures`).  Should one of them not be the
-loop's (a changed call), the loop compiles that callee again itself: slower, never wrong.
-The helper's failure, or its absence, costs time only.
+loop's (a changed call), the loop compiles that callee again itself: slower, never wrong
+(``tests/test_startup.py`` fails then).  The helper's failure, or its absence, costs time
+only.
 """
 
 from __future__ import annotations
 
+import os
 import pickle
 import subprocess
 import sys
@@ -31,8 +33,8 @@ HELPER_TIMEOUT = 120.0
 def callee_signatures(args: tuple) -> tuple[list, list]:
     """The step loop's callees and their argument types for its arguments ``args`` (those
     of :func:`~slabtrack.solver.kernel.run_steps`): ``(helper, here)``, two lists of
-    ``(module, function, argument types)``: the recorder of the moments in the helper,
-    about as much work as all the others."""
+    ``(module, function, argument types)``: the recorder of the moments in the helper (with
+    the helper's start, about as long as all the others here)."""
     _, _, track, motion, _, contact, state, recorder, moments = args
     f8, i8, flag = types.float64, types.int64, types.boolean
     vector = typeof(np.zeros(1))  # the loop's work arrays
@@ -63,34 +65,58 @@ def callee_signatures(args: tuple) -> tuple[list, list]:
 
 
 def compile_callees(signatures: list) -> None:
-    """Compile each ``(module, function, argument types)`` (and cache it)."""
+    """Compile each ``(module, function, argument types)`` (and cache it).  Warming only
+    saves time: a signature numba rejects is skipped, and the step loop compiles that
+    callee itself."""
     for module, name, argtypes in signatures:
-        getattr(import_module(module), name).compile(argtypes)
+        try:
+            getattr(import_module(module), name).compile(argtypes)
+        except Exception:  # noqa: BLE001, S112 - the loop's own compile says what is wrong
+            continue
 
 
 def compile_on_two_cores(args: tuple) -> None:
-    """Compile the step loop's callees for ``args``, half in a helper process; the step
-    loop's first call then compiles only itself."""
+    """Compile the step loop's callees for ``args``, half in a helper process when this
+    process may use two cores; the step loop's first call then compiles only itself.
+
+    The two processes compile disjoint sets of functions (they share only a few small
+    ones, with the same argument types, which numba's cache writes the same way twice).
+    The helper is stopped on any exit from here, an interrupt included.
+    """
     helper, here = callee_signatures(args)
     process = None
-    try:
-        message = pickle.dumps(helper)
-        process = subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
-                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        process.stdin.write(message)
-        process.stdin.close()
-    except Exception:  # noqa: BLE001 - no second process (or it died): compile it all here
-        if process is not None:
-            process.kill()
-            process.wait()
-        process = None
-        here = helper + here
-    compile_callees(here)
-    if process is not None:
+    if _cores() > 1:
         try:
+            message = pickle.dumps(helper)
+            process = subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
+                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+            with process.stdin:
+                process.stdin.write(message)
+        except Exception:  # noqa: BLE001 - no second process (or it died): all of it here
+            _stop(process)
+            process = None
+    try:
+        compile_callees(here if process is not None else helper + here)
+        if process is not None:
             process.wait(timeout=HELPER_TIMEOUT)
-        except subprocess.TimeoutExpired:
-            process.kill()
+    except subprocess.TimeoutExpired:
+        pass  # the step loop compiles what the helper has not cached
+    finally:
+        _stop(process)
+
+
+def _cores() -> int:
+    """The cores this process may run on."""
+    if hasattr(os, "sched_getaffinity"):
+        return len(os.sched_getaffinity(0))
+    return os.cpu_count() or 1
+
+
+def _stop(process: subprocess.Popen | None) -> None:
+    """End ``process`` if it still runs, and reap it."""
+    if process is not None and process.poll() is None:
+        process.kill()
+        process.wait()
 
 
 if __name__ == "__main__":  # the helper: compile what the parent sends on stdin

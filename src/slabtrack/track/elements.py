@@ -155,7 +155,8 @@ def hermite_shape(xi: float | np.ndarray, length: float) -> np.ndarray:
     operations, and nothing to compile for each kind of array the setup passes).
     """
     xi = np.asarray(xi, dtype=float)
-    return np.array(hermite_values.py_func(float(xi) if xi.ndim == 0 else xi, float(length)))
+    evaluate = getattr(hermite_values, "py_func", hermite_values)  # (NUMBA_DISABLE_JIT)
+    return np.array(evaluate(float(xi) if xi.ndim == 0 else xi, float(length)))
 
 
 @njit(cache=True)
