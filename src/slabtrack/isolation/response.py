@@ -139,7 +139,7 @@ def track_response(
     """
     setup = _response_setup(cfg, frequency, force_positions, response_positions, track,
                             density)  # fmt: skip
-    return _RESPONSES.get_or_compute(_cache_key(setup), lambda: _track_response(setup, density))
+    return _RESPONSES.get_or_compute(_cache_key(setup), lambda: _track_response(setup))
 
 
 def digest(*parts: Any) -> bytes:
@@ -224,12 +224,14 @@ def _cache_key(setup: _ResponseSetup) -> bytes:
     return digest(*parts, "no density" if setup.invert_x is None else setup.invert_x)
 
 
-def _track_response(setup: _ResponseSetup, density: bool) -> TrackResponse:
-    """:func:`track_response`, solved."""
+def _track_response(setup: _ResponseSetup) -> TrackResponse:
+    """:func:`track_response`, solved (with the force density when the setup has its
+    rows)."""
     from slabtrack.solver.harmonic import solve_frequencies
 
     track, f, xf, xr, bw, (kb, cb, mb), rhs, rail_rows, slab_rows, (k_s, c_s), x_inv, inv_rows = (
         setup)
+    density = inv_rows is not None
     omega = 2 * np.pi * f
     g = sp.csr_matrix(np.stack([track.foundation_stiffness, track.foundation_damping,
                                 track.soil_stiffness, track.soil_damping]))  # fmt: skip

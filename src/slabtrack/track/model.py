@@ -15,6 +15,7 @@ the matrices are banded.  Constrained end DOFs (pinned, clamped) are removed.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -84,9 +85,9 @@ class TrackModel:
         """True when the track has stretches of more than one kind (``track.sections``)."""
         return len(self.stretches) > 1
 
-    @property
+    @cached_property
     def element_has_slab(self) -> np.ndarray:
-        """Whether each element carries a slab, (n_elements,)."""
+        """Whether each element carries a slab, (n_elements,) (computed once)."""
         return np.any(self.slab_dofs >= 0, axis=1)
 
     @property

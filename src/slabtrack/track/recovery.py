@@ -201,17 +201,15 @@ class RecoveryOperators:
     local: np.ndarray
 
 
-def point_element(track: TrackModel, x: float, has: np.ndarray | None = None
-                  ) -> tuple[int, float]:  # fmt: skip
+def point_element(track: TrackModel, x: float) -> tuple[int, float]:
     """Element and local coordinate s [m] of ``x``: the element to the right of a node (the
-    one to its left where a slab ends there), the last element at the track's end;
-    ``has`` is ``track.element_has_slab`` when the caller has it already."""
+    one to its left where a slab ends there), the last element at the track's end."""
     le = track.element_length
     q = mesh_coordinate(x, le)
     if q == int(q):  # on a node (within the tolerance of element_at)
         x = q * le
     e = element_at(x, le, track.n_elements)
-    has = track.element_has_slab if has is None else has
+    has = track.element_has_slab
     if q == int(q) and 0 < q == e and not has[e] and has[e - 1]:  # a slab ending here
         e -= 1
     return e, min(max(x - e * le, 0.0), le)
@@ -241,9 +239,8 @@ def recovery_operators(
     weights = np.zeros((n, 4, 3, width))
     element = np.zeros(n, dtype=np.int64)
     local = np.zeros(n)
-    has = track.element_has_slab
     for p, x in enumerate(positions):
-        element[p], local[p] = point_element(track, float(x), has)
+        element[p], local[p] = point_element(track, float(x))
     stretches, stretch_of = _stretch_of(track)
     j_int, i_int = _shape_moments(local, le)
     for kind, mats in enumerate((el.stiffness, el.damping, el.mass)):
