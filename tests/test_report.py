@@ -264,3 +264,30 @@ def test_results_dataset_names_allow_attribute_access_and_carry_units():
     assert ds.bearings_stiffness.attrs["units"] == "N/m per m of track"
     assert ds.max_rail_deflection.attrs["units"] == "m"
     assert float(ds.vehicle_speed.max()) == pytest.approx(120 / 3.6)
+
+
+@pytest.mark.parametrize(("low", "high"), [(0.9, 290.0), (4e-9, 6e-8), (2e-3, 12.0), (3.0, 7.0)])
+def test_plain_log_labels_are_matplotlibs_own_in_plain_text(low, high):
+    """The plain labels of a log axis (superscript digits, no mathematical text) stand at
+    matplotlib's ticks and say what its own labels say: its mathematical text, rewritten
+    (``$\\mathdefault{2\\times10^{-8}}$`` -> ``2×10⁻⁸``), tick for tick, major and minor;
+    over 2.5 decades, over 1.2 (minor ticks labelled too) and within one decade."""
+    from slabtrack.io.figures import _plain, _pyplot, plain_log_labels
+
+    plt = _pyplot()
+    labels = {}
+    for plain in (False, True):
+        fig, ax = plt.subplots()
+        ax.loglog([low, high], [low, high])
+        if plain:
+            plain_log_labels(ax)
+        fig.canvas.draw()
+        labels[plain] = [(t.get_position(), t.get_text()) for t in
+                         ax.get_yticklabels() + ax.get_yticklabels(minor=True)]  # fmt: skip
+        plt.close(fig)
+    assert [p for p, _ in labels[True]] == [p for p, _ in labels[False]]
+    assert [t for _, t in labels[True]] == [_plain(t) for _, t in labels[False]]
+    assert any(t for _, t in labels[True]) and not any("$" in t for _, t in labels[True])
+    assert _plain(r"$\mathdefault{2\times10^{-8}}$") == "2×10⁻⁸"
+    assert _plain(r"$\mathdefault{10^{0}}$") == "10⁰"
+    assert _plain(r"$\mathdefault{10^{12}}$") == "10¹²"

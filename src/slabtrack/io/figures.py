@@ -42,3 +42,37 @@ def fixed_margins(fig, title: str = "", *, left: float = 0.8, right: float = 0.2
     top = 0.12 + 0.15 * lines + (0.3 if axes_title else 0.0)
     fig.subplots_adjust(left=left / width, right=1.0 - right / width, bottom=bottom / height,
                         top=1.0 - top / height, **spacing)  # fmt: skip
+
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076"
+                             "\u2077\u2078\u2079")
+
+
+def plain_log_labels(*axes) -> None:  # noqa: ANN002
+    """Label the log axes of ``axes`` in plain text with superscript digits (10⁻⁸, 2×10¹)
+    instead of matplotlib's mathematical text (which parses each label anew in every
+    figure: a fifth of the isolation figures' drawing time, measured).  The labels shown,
+    and where, are matplotlib's own (:class:`~matplotlib.ticker.LogFormatterSciNotation`,
+    base 10, set as :class:`~matplotlib.scale.LogScale` sets it)."""
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    class Plain(LogFormatterSciNotation):
+        def __call__(self, x: float, pos: int | None = None) -> str:
+            return _plain(super().__call__(x, pos))
+
+    for ax in axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            if axis.get_scale() == "log":
+                axis.set_major_formatter(Plain())
+                axis.set_minor_formatter(Plain(labelOnlyBase=False))  # as LogScale's
+
+
+def _plain(label: str) -> str:
+    """``$\\mathdefault{2\\times10^{-8}}$`` -> ``2×10⁻⁸`` (other labels unchanged)."""
+    import re
+
+    match = re.fullmatch(r"\$\\mathdefault\{(.*)\}\$", label)
+    if match is None:
+        return label
+    body = match.group(1).replace(r"\times", "\u00d7")
+    return re.sub(r"\^\{(-?\d+)\}", lambda m: m.group(1).translate(_SUPERSCRIPT), body)

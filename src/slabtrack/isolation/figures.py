@@ -18,7 +18,7 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path, *, force: bool = True) -> dict
     """Receptance, transmissibility and IL bar chart figures (PNG) in ``out_dir``, each
     titled with the case (``ds.attrs["case"]``), written atomically (an existing file is
     replaced only with ``force``)."""
-    from slabtrack.io.figures import TITLE_Y, _pyplot, _wrap, fixed_margins
+    from slabtrack.io.figures import TITLE_Y, _pyplot, _wrap, fixed_margins, plain_log_labels
     from slabtrack.io.outputs import atomic_write
 
     plt = _pyplot()
@@ -47,6 +47,7 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path, *, force: bool = True) -> dict
     ax1.set_title(f"rail receptance at x = {ds.attrs['sensor']:g} m", y=TITLE_Y)
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3, which="both")
+    plain_log_labels(ax1, ax2)
     fig.suptitle(case, fontsize="small")
     paths["receptance"] = save("receptance.png", fig)
 
@@ -63,6 +64,7 @@ def plot_isolation(ds: xr.Dataset, out_dir: Path, *, force: bool = True) -> dict
     ax.set_ylabel("invert force / rail force [-]")
     ax.set_title("force transmissibility to the invert", y=TITLE_Y)
     ax.grid(alpha=0.3, which="both")
+    plain_log_labels(ax)
     ax.legend(fontsize="small")
     fig.suptitle(case, fontsize="small")
     paths["transmissibility"] = save("transmissibility.png", fig)
