@@ -75,7 +75,11 @@ def test_sweep_on_localcluster_writes_table_dataset_figures_and_report(tmp_path)
     stiff = next(c for c in study.cases if c.params["bearings.stiffness"] == 110e6)
     record = json.loads(studies.case_path(out, stiff).read_text())
     assert len(record["warnings"]) == 1 and "v/l = 44.4 Hz" in record["warnings"][0]
+    from slabtrack.io.figures import _pyplot
+
+    open_figures = _pyplot().get_fignums()
     paths = studies.write_outputs(study, out)
+    assert _pyplot().get_fignums() == open_figures  # each figure closed once written
     table = pd.read_parquet(paths["parquet"])
     assert len(table) == 8 and (table.status == "ok").all()
     assert sorted(p.name for p in (out / "cases").iterdir()) == sorted(

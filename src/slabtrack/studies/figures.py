@@ -22,13 +22,15 @@ labels come from :data:`slabtrack.results.metrics.REGISTRY`."""
 
 def plot_study(table, metric: str, scale: float, label: str, path=None, axes=None, study=None):  # noqa: ANN001, ANN201, E501
     """Value against slab thickness, one line per bearing stiffness, one panel per axle
-    load (the paper's layout); with ``study`` the title names its base case."""
+    load (the paper's layout); with ``study`` the title names its base case.  A figure made
+    here is closed once drawn (as :func:`plot_any_study`'s); one of ``axes`` is left open."""
     from slabtrack.io.figures import TITLE_Y, _pyplot, fixed_margins
 
     plt = _pyplot()
     loads = sorted(table[AXLE].unique())
     title = study_title(study) if study is not None else ""
-    if axes is None:
+    made_here = axes is None
+    if made_here:
         fig, axes = plt.subplots(1, len(loads), figsize=(4.2 * len(loads), 3.8), sharey=False,
                                  squeeze=False)  # fmt: skip
         fixed_margins(fig, title, wspace=0.3)
@@ -50,6 +52,8 @@ def plot_study(table, metric: str, scale: float, label: str, path=None, axes=Non
         fig.suptitle(title, fontsize="small")
     if path is not None:
         fig.savefig(path, dpi=100)
+    if made_here:
+        plt.close(fig)
     return fig
 
 
