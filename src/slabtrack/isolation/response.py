@@ -229,17 +229,15 @@ def _track_response(setup: _ResponseSetup) -> TrackResponse:
     rows)."""
     from slabtrack.solver.harmonic import solve_frequencies
 
-    track, f, xf, xr, bw, (kb, cb, mb), rhs, rail_rows, slab_rows, (k_s, c_s), x_inv, inv_rows = (
-        setup)
-    density = inv_rows is not None
-    omega = 2 * np.pi * f
+    track, slab_rows, inv_rows = setup.track, setup.slab_rows, setup.invert_rows
+    (k_s, c_s), density = setup.support, inv_rows is not None
+    omega = 2 * np.pi * setup.frequency
     g = sp.csr_matrix(np.stack([track.foundation_stiffness, track.foundation_damping,
                                 track.soil_stiffness, track.soil_damping]))  # fmt: skip
-    parts = [rail_rows, g] + ([slab_rows] if slab_rows is not None else [])
+    parts = [setup.rail_rows, g] + ([slab_rows] if slab_rows is not None else [])
     parts += [inv_rows] if density else []
-    out, _ = solve_frequencies(kb, cb, mb, omega, rhs, sp.vstack(parts).tocsr())
-    p = xr.size
-    rail = out[:, :p]
+    out, _ = solve_frequencies(*setup.bands, omega, setup.rhs, sp.vstack(parts).tocsr())
+    p = setup.response_x.size
     invert = out[:, p] + 1j * omega[:, None] * out[:, p + 1]
     soil = out[:, p + 2] + 1j * omega[:, None] * out[:, p + 3]
     slab = out[:, p + 4 : 2 * p + 4] if slab_rows is not None else None
@@ -247,11 +245,7 @@ def _track_response(setup: _ResponseSetup) -> TrackResponse:
     if density:
         start = p + 4 + (p if slab_rows is not None else 0)
         dens = (k_s + 1j * omega[:, None, None] * c_s) * out[:, start:]
-    return TrackResponse(
-        frequency=f, force_positions=xf, response_positions=np.asarray(xr, dtype=float),
-        rail=rail, slab=slab, invert_force=invert, soil_force=soil,
-        invert_x=x_inv, invert_force_density=dens,
-    )  # fmt: skip
+    return setup.response(out[:, :p], slab, invert, soil, dens)
 
 
 class _ResponseSetup(NamedTuple):
@@ -269,6 +263,15 @@ class _ResponseSetup(NamedTuple):
     support: tuple[Any, Any]  # k and c of the support layer
     invert_x: np.ndarray | None  # support positions (with density, else None)
     invert_rows: Any  # their rows (with density, else None)
+
+    def response(self, rail, slab, invert, soil, density) -> TrackResponse:  # noqa: ANN001
+        """The :class:`TrackResponse` of these positions from what a solver found."""
+        return TrackResponse(
+            frequency=self.frequency, force_positions=self.force_x,
+            response_positions=np.asarray(self.response_x, dtype=float), rail=rail, slab=slab,
+            invert_force=invert, soil_force=soil, invert_x=self.invert_x,
+            invert_force_density=density,
+        )  # fmt: skip
 
 
 def _response_setup(cfg, frequency, force_positions, response_positions, track, density):  # noqa: ANN001, ANN202
@@ -302,30 +305,27 @@ def _track_response_loop(
     density: bool = False,
 ) -> TrackResponse:
     """Reference for :func:`track_response`: one LAPACK ``gbsv`` per frequency (the tests)."""
-    track, f, xf, xr, bw, (kb, cb, mb), rhs, rail_rows, slab_rows, (k_s, c_s), x_inv, inv_rows = (
-        _response_setup(cfg, frequency, force_positions, response_positions, track, density))
-    rhs = rhs.astype(complex)
-    n_f, m = f.size, xf.size
-    rail = np.empty((n_f, xr.size, m), dtype=complex)
+    setup = _response_setup(cfg, frequency, force_positions, response_positions, track, density)
+    track, (kb, cb, mb), bw = setup.track, setup.bands, setup.bandwidth
+    slab_rows, inv_rows, (k_s, c_s) = setup.slab_rows, setup.invert_rows, setup.support
+    rhs = setup.rhs.astype(complex)
+    n_f, m = setup.frequency.size, setup.force_x.size
+    rail = np.empty((n_f, setup.response_x.size, m), dtype=complex)
     slab = np.empty_like(rail) if slab_rows is not None else None
     invert = np.empty((n_f, m), dtype=complex)
     soil = np.empty((n_f, m), dtype=complex)
-    dens = np.empty((n_f, len(x_inv), m), dtype=complex) if density else None
-    for i, omega in enumerate(2 * np.pi * f):
+    dens = np.empty((n_f, len(setup.invert_x), m), dtype=complex) if density else None
+    for i, omega in enumerate(2 * np.pi * setup.frequency):
         ab = kb + (1j * omega) * cb - omega**2 * mb
         u = scipy.linalg.solve_banded((bw, bw), ab, rhs, overwrite_ab=True, check_finite=False)
-        rail[i] = rail_rows @ u
+        rail[i] = setup.rail_rows @ u
         if slab is not None:
             slab[i] = slab_rows @ u
         invert[i] = (track.foundation_stiffness + 1j * omega * track.foundation_damping) @ u
         soil[i] = (track.soil_stiffness + 1j * omega * track.soil_damping) @ u
         if dens is not None:
             dens[i] = (k_s + 1j * omega * c_s) * (inv_rows @ u)
-    return TrackResponse(
-        frequency=f, force_positions=xf, response_positions=np.asarray(xr, dtype=float),
-        rail=rail, slab=slab, invert_force=invert, soil_force=soil,
-        invert_x=x_inv, invert_force_density=dens,
-    )  # fmt: skip
+    return setup.response(rail, slab, invert, soil, dens)
 
 
 def frequencies(frequency: ArrayLike, *, allow_zero: bool = False) -> np.ndarray:
