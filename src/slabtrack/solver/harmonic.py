@@ -63,8 +63,12 @@ same bit for bit, each lane's arithmetic being its own)."""
 MIN_LANES = 8
 """Frequencies factorised together (at least)."""
 
-MEMORY = 16 * 2**20
-"""Bytes of work arrays above which fewer lanes are used (long tracks)."""
+MEMORY = 128 * 2**20
+"""Bytes of work arrays above which fewer lanes are used (long tracks).  Fewer lanes cost
+more than the work arrays falling out of the caches (measured, 2800 frequencies and five
+forces: with 16 MiB, 200 m took 0.57 s in 40 lanes, 800 m 5.1 s in 10, 2000 m 9.2 s in 8;
+with 128 MiB, 0.44 s, 1.9 s in 64 lanes and 6.3 s in 32, the peak memory of the 2000 m
+solve 403 MB instead of 309 MB; the same bits)."""
 
 GROWTH_LIMIT = 1e4
 """tau: largest accepted ``s_i / r_i`` (growth of ``|L||D||L^T|`` over the row scale)."""
