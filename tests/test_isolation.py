@@ -315,9 +315,20 @@ def test_figures_and_report_say_which_case_they_show(tmp_path, capsys, monkeypat
     real = matplotlib.figure.Figure.suptitle
     monkeypatch.setattr(matplotlib.figure.Figure, "suptitle",
                         lambda self, t, **kw: titles.append(t) or real(self, t, **kw))
+    labels = []  # the tick labels each figure was saved with
+    save = matplotlib.figure.Figure.savefig
+
+    def saved(self, *args, **kwargs):  # noqa: ANN001, ANN002, ANN003, ANN202
+        save(self, *args, **kwargs)
+        labels.extend(t.get_text() for ax in self.axes
+                      for t in ax.get_xticklabels() + ax.get_yticklabels())  # fmt: skip
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", saved)
     with xr.open_dataset(out / "isolation.nc") as ds:
         figures.plot_isolation(ds.load(), tmp_path)
     assert len([t for t in titles if "against file stiff.toml" in t.replace("\n", " ")]) >= 3
+    # the log axes in plain text (slabtrack.io.figures.plain_log_labels)
+    assert "10¹" in labels and not any("$" in t for t in labels)
 
 
 @pytest.mark.parametrize(

@@ -266,19 +266,23 @@ def test_results_dataset_names_allow_attribute_access_and_carry_units():
     assert float(ds.vehicle_speed.max()) == pytest.approx(120 / 3.6)
 
 
-@pytest.mark.parametrize(("low", "high"), [(0.9, 290.0), (4e-9, 6e-8), (2e-3, 12.0), (3.0, 7.0)])
-def test_plain_log_labels_are_matplotlibs_own_in_plain_text(low, high):
+@pytest.mark.parametrize(("low", "high", "scale"), [
+    (0.9, 290.0, {}), (4e-9, 6e-8, {}), (2e-3, 12.0, {}), (3.0, 7.0, {}),
+    (0.3, 700.0, {"base": 2}), (2e-3, 12.0, {"subs": [2, 5]}),
+])  # fmt: skip
+def test_plain_log_labels_are_matplotlibs_own_in_plain_text(low, high, scale):
     """The plain labels of a log axis (superscript digits, no mathematical text) stand at
-    matplotlib's ticks and say what its own labels say: its mathematical text, rewritten
-    (``$\\mathdefault{2\\times10^{-8}}$`` -> ``2×10⁻⁸``), tick for tick, major and minor;
-    over 2.5 decades, over 1.2 (minor ticks labelled too) and within one decade."""
-    from slabtrack.io.figures import _plain, _pyplot, plain_log_labels
+    matplotlib's ticks and say what its own labels say, its mathematical text rewritten,
+    tick for tick, major and minor: over 2.5 decades, over 1.2 (minor ticks labelled too),
+    within one, in base 2, with minor ticks at given places (left unlabelled)."""
+    from slabtrack.io.figures import _pyplot, plain_log_labels
 
     plt = _pyplot()
     labels = {}
     for plain in (False, True):
         fig, ax = plt.subplots()
-        ax.loglog([low, high], [low, high])
+        ax.plot([low, high], [low, high])
+        ax.set_yscale("log", **scale)
         if plain:
             plain_log_labels(ax)
         fig.canvas.draw()
@@ -286,8 +290,40 @@ def test_plain_log_labels_are_matplotlibs_own_in_plain_text(low, high):
                          ax.get_yticklabels() + ax.get_yticklabels(minor=True)]  # fmt: skip
         plt.close(fig)
     assert [p for p, _ in labels[True]] == [p for p, _ in labels[False]]
-    assert [t for _, t in labels[True]] == [_plain(t) for _, t in labels[False]]
+    assert [t.replace("$\\mathdefault{", "").replace("}$", "").replace("\\times", "×")
+            for _, t in labels[False]] == [_unsuperscript(t) for _, t in labels[True]]  # fmt: skip
     assert any(t for _, t in labels[True]) and not any("$" in t for _, t in labels[True])
+
+
+def _unsuperscript(label: str) -> str:
+    """``2×10⁻⁸`` -> ``2×10^{-8}``: the plain label back in the exponent notation of
+    matplotlib's mathematical text, to compare the two (written out independently)."""
+    import re
+
+    digits = dict(zip("⁻⁰¹²³⁴⁵⁶⁷⁸⁹", "-0123456789", strict=True))
+    return re.sub("[⁻⁰¹²³⁴⁵⁶⁷⁸⁹]+", lambda m: "^{" + "".join(digits[c] for c in m.group())
+                  + "}", label)  # fmt: skip
+
+
+def test_plain_log_labels_rewrite_every_form_and_leave_other_formatters_alone():
+    """Literal cases of the rewrite; a formatter that is not the log scale's own is kept; the
+    isolation figures carry no mathematical text."""
+    from matplotlib.ticker import NullFormatter
+
+    from slabtrack.io.figures import _plain, _pyplot, plain_log_labels
+
     assert _plain(r"$\mathdefault{2\times10^{-8}}$") == "2×10⁻⁸"
+    assert _plain(r"$\mathdefault{2.5\times10^{3}}$") == "2.5×10³"
+    assert _plain(r"$\mathdefault{1.5\times2^{3}}$") == "1.5×2³"
     assert _plain(r"$\mathdefault{10^{0}}$") == "10⁰"
     assert _plain(r"$\mathdefault{10^{12}}$") == "10¹²"
+    assert _plain("") == "" and _plain("25") == "25"
+    plt = _pyplot()
+    fig, ax = plt.subplots()
+    ax.loglog([1.0, 100.0], [1.0, 100.0])
+    ax.yaxis.set_minor_formatter(NullFormatter())
+    plain_log_labels(ax)
+    plain_log_labels(ax)  # twice: wrapped once
+    assert isinstance(ax.yaxis.get_minor_formatter(), NullFormatter)
+    assert type(ax.yaxis.get_major_formatter().inner).__name__ == "LogFormatterSciNotation"
+    plt.close(fig)

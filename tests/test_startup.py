@@ -354,3 +354,29 @@ def test_the_cache_probe_sees_the_compiled_loop():
     slabtrack.simulate(small_config(**{"solver.duration": 0.001}))
     assert driver.run_steps._cache._cache_file._load_index()
     assert driver.compiled_and_cached()
+
+
+def test_the_command_runs_with_the_collectors_thresholds_and_restores_the_callers(monkeypatch):
+    """While a command runs the collector's thresholds are ``_entry.COLLECTOR`` (fewer
+    collections over the imports' objects); a caller in the same process gets its own
+    thresholds back, also when the command exits with a status."""
+    import gc
+
+    from slabtrack import _entry
+
+    seen = []
+
+    def command() -> None:
+        seen.append(gc.get_threshold())
+        sys.exit(3)
+
+    monkeypatch.setattr("slabtrack.cli.main", command)
+    before = gc.get_threshold()
+    try:
+        with pytest.raises(SystemExit) as exc:
+            _entry.main()
+    finally:
+        gc.unfreeze()
+    assert exc.value.code == 3
+    assert seen == [_entry.COLLECTOR] != [before]
+    assert gc.get_threshold() == before

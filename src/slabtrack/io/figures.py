@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from functools import cache
+
 
 def _pyplot():  # noqa: ANN202
     import matplotlib
@@ -45,26 +47,61 @@ def fixed_margins(fig, title: str = "", *, left: float = 0.8, right: float = 0.2
 
 
 _SUPERSCRIPT = str.maketrans("-0123456789", "\u207b\u2070\u00b9\u00b2\u00b3\u2074\u2075\u2076"
-                             "\u2077\u2078\u2079")
+                             "\u2077\u2078\u2079")  # fmt: skip
 
 
 def plain_log_labels(*axes) -> None:  # noqa: ANN002
     """Label the log axes of ``axes`` in plain text with superscript digits (10⁻⁸, 2×10¹)
     instead of matplotlib's mathematical text (which parses each label anew in every
-    figure: a fifth of the isolation figures' drawing time, measured).  The labels shown,
-    and where, are matplotlib's own (:class:`~matplotlib.ticker.LogFormatterSciNotation`,
-    base 10, set as :class:`~matplotlib.scale.LogScale` sets it)."""
+    figure: a fifth of the isolation figures' drawing time, measured).
+
+    Each axis formatter that is matplotlib's default for a log scale
+    (:class:`~matplotlib.ticker.LogFormatterSciNotation`, with whatever base and labelling
+    the scale gave it) is wrapped: the labels shown, and where, are still its own, only
+    written differently.  Any other formatter is left as it is.  Call it after the last
+    change of scale (a new one brings its own formatters).
+    """
     from matplotlib.ticker import LogFormatterSciNotation
 
-    class Plain(LogFormatterSciNotation):
-        def __call__(self, x: float, pos: int | None = None) -> str:
-            return _plain(super().__call__(x, pos))
-
+    plain = _plain_formatter()
     for ax in axes:
         for axis in (ax.xaxis, ax.yaxis):
-            if axis.get_scale() == "log":
-                axis.set_major_formatter(Plain())
-                axis.set_minor_formatter(Plain(labelOnlyBase=False))  # as LogScale's
+            if type(axis.get_major_formatter()) is LogFormatterSciNotation:
+                axis.set_major_formatter(plain(axis.get_major_formatter()))
+            if type(axis.get_minor_formatter()) is LogFormatterSciNotation:
+                axis.set_minor_formatter(plain(axis.get_minor_formatter()))
+
+
+@cache
+def _plain_formatter() -> type:
+    """The formatter class of :func:`plain_log_labels` (matplotlib imported when first
+    needed): it asks the formatter it wraps for every label and rewrites it."""
+    from matplotlib.ticker import Formatter
+
+    class PlainLabels(Formatter):
+        def __init__(self, inner: Formatter) -> None:
+            self.inner = inner
+
+        def set_axis(self, axis) -> None:  # noqa: ANN001
+            super().set_axis(axis)
+            self.inner.set_axis(axis)
+
+        def set_locs(self, locs) -> None:  # noqa: ANN001
+            self.inner.set_locs(locs)
+
+        def __call__(self, x: float, pos: int | None = None) -> str:
+            return _plain(self.inner(x, pos))
+
+        def format_data(self, value: float) -> str:
+            return self.inner.format_data(value)
+
+        def format_data_short(self, value: float) -> str:
+            return self.inner.format_data_short(value)
+
+        def get_offset(self) -> str:
+            return self.inner.get_offset()
+
+    return PlainLabels
 
 
 def _plain(label: str) -> str:

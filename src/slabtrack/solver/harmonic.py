@@ -57,8 +57,9 @@ from numba import njit
 LANES = 64
 """Frequencies factorised together (at most): the more, the less the loop over the rows
 costs per frequency (measured on the paper's track at 2901 frequencies: 8 lanes 150 ms, 16
-lanes 101 ms, 32 lanes 72 to 80 ms, 64 lanes 64 ms, 128 lanes 64 ms; the results are the
-same bit for bit, each lane's arithmetic being its own)."""
+lanes 101 ms, 32 lanes 72 to 80 ms, 64 lanes 64 ms, 128 lanes 64 ms; on that track the
+results are the same bit for bit from 8 to 128 lanes, each lane's arithmetic being its own;
+on 800 m, 10 lanes and 64 differ in the last bits, see :data:`MEMORY`)."""
 
 MIN_LANES = 8
 """Frequencies factorised together (at least)."""
@@ -68,7 +69,8 @@ MEMORY = 128 * 2**20
 more than the work arrays falling out of the caches (measured, 2800 frequencies and five
 forces: with 16 MiB, 200 m took 0.57 s in 40 lanes, 800 m 5.1 s in 10, 2000 m 9.2 s in 8;
 with 128 MiB, 0.44 s, 1.9 s in 64 lanes and 6.3 s in 32, the peak memory of the 2000 m
-solve 403 MB instead of 309 MB; the same bits)."""
+solve 403 MB instead of 309 MB; the same bits at 200 m, and at 800 m within 3.5e-16 of each
+response's largest value)."""
 
 GROWTH_LIMIT = 1e4
 """tau: largest accepted ``s_i / r_i`` (growth of ``|L||D||L^T|`` over the row scale)."""
