@@ -18,7 +18,7 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 PACKAGE = SRC / "slabtrack"
 
 FLOORS = (
-    ("_version", "status", "io", "spectra", "analytic", "contact"),
+    ("_version", "_collector", "status", "io", "spectra", "analytic", "contact"),
     ("irregularity",),
     ("config",),
     ("track", "vehicle"),

@@ -296,7 +296,7 @@ def test_a_run_that_compiles_says_so(capsys, monkeypatch):
 
 
 _COLD_COMPILE = """
-import json, warnings
+import gc, json, warnings
 from numba.core import event
 import slabtrack
 from slabtrack.solver import driver, warm
@@ -305,13 +305,14 @@ records = event.RecordingListener()
 event.register("numba:compile", records)
 cfg = slabtrack.load_config(preset="paper").with_updates(
     {"track.length": 40.0, "vehicle.start_position": 2.0, "solver.duration": 0.002})
-signatures = []
+signatures, thresholds = [], [gc.get_threshold()]
 original = driver.compile_on_two_cores
 driver.compile_on_two_cores = lambda args: signatures.extend(warm.callee_signatures(args)) \
-    or original(args)
+    or thresholds.append(gc.get_threshold()) or original(args)
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")
     slabtrack.simulate(cfg)
+thresholds.append(gc.get_threshold())
 inside, depth, compiled = [], 0, []
 for _, ev in records.buffer:  # the functions compiled here, and those inside the step loop's
     name = ev.data["dispatcher"].py_func.__name__
@@ -324,7 +325,7 @@ for _, ev in records.buffer:  # the functions compiled here, and those inside th
         depth -= depth > 0
 print(json.dumps({"inside": inside, "compiled": compiled,
                   "helper": [name for _, name, _ in signatures[0]],
-                  "here": [name for _, name, _ in signatures[1]]}))
+                  "here": [name for _, name, _ in signatures[1]], "thresholds": thresholds}))
 """
 
 
@@ -343,6 +344,11 @@ def test_the_first_run_compiles_the_loops_callees_beforehand_half_in_a_helper(tm
     assert out["helper"] and out["here"]
     assert not set(out["helper"] + out["here"]) & set(out["inside"]), out["inside"]
     assert not set(out["helper"]) & set(out["compiled"]), out["compiled"]
+    # the compile ran with fewer collections, and the caller's thresholds came back
+    from slabtrack._collector import THRESHOLDS
+
+    before, compiling, after = out["thresholds"]
+    assert compiling == list(THRESHOLDS) != before == after
 
 
 def test_the_cache_probe_sees_the_compiled_loop():
@@ -357,12 +363,12 @@ def test_the_cache_probe_sees_the_compiled_loop():
 
 
 def test_the_command_runs_with_the_collectors_thresholds_and_restores_the_callers(monkeypatch):
-    """While a command runs the collector's thresholds are ``_entry.COLLECTOR`` (fewer
-    collections over the imports' objects); a caller in the same process gets its own
-    thresholds back, also when the command exits with a status."""
+    """While a command runs the collector's thresholds are ``_collector.THRESHOLDS``
+    (fewer collections over the imports' objects); a caller in the same process gets its
+    own thresholds back, also when the command exits with a status."""
     import gc
 
-    from slabtrack import _entry
+    from slabtrack import _collector, _entry
 
     seen = []
 
@@ -378,5 +384,5 @@ def test_the_command_runs_with_the_collectors_thresholds_and_restores_the_caller
     finally:
         gc.unfreeze()
     assert exc.value.code == 3
-    assert seen == [_entry.COLLECTOR] != [before]
+    assert seen == [_collector.THRESHOLDS] != [before]
     assert gc.get_threshold() == before

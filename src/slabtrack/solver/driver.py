@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from slabtrack._collector import fewer_collections
 from slabtrack.config.simulation import SimulationConfig
 from slabtrack.contact import axle_coefficient
 from slabtrack.irregularity.profiles import irregularity_profile, profile_on_grid
@@ -41,6 +42,17 @@ from slabtrack.vehicle import VehicleModel, build_vehicle
 
 CHUNK_STEPS = 4096
 """Steps per call of the compiled loop (progress and interrupts act between calls)."""
+
+
+def _run(kernel: Callable, args: tuple) -> tuple[int, int]:
+    """``kernel(*args)``.  The first run after an install compiles the step loop first, on
+    two cores (:mod:`slabtrack.solver.warm`), with the collector running less often
+    (:func:`slabtrack._collector.fewer_collections`: numba's compile makes many objects)."""
+    if kernel is not run_steps or run_steps.overloads or compiled_and_cached():
+        return kernel(*args)
+    with fewer_collections():
+        compile_on_two_cores(args)
+        return kernel(*args)
 
 
 def compiled_and_cached() -> bool:
@@ -211,9 +223,7 @@ class Simulation:
                           delta=self.delta)  # fmt: skip
         args = (self.steps_done, count, self.track_args, self.motion, self.vehicle_args,
                 contact, self.state, self.recorder, self.moments)  # fmt: skip
-        if self.kernel is run_steps and not run_steps.overloads and not compiled_and_cached():
-            compile_on_two_cores(args)  # the first run after an install
-        code, steps = self.kernel(*args)
+        code, steps = _run(self.kernel, args)
         self.solver_time += time.perf_counter() - started
         self.steps_done += steps
         if code != Code.COMPLETE:

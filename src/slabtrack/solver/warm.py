@@ -26,6 +26,8 @@ from importlib import import_module
 import numpy as np
 from numba import typeof, types
 
+from slabtrack._collector import fewer_collections
+
 HELPER_TIMEOUT = 120.0
 """Seconds to wait for the helper process before compiling without it."""
 
@@ -120,4 +122,5 @@ def _stop(process: subprocess.Popen | None) -> None:
 
 
 if __name__ == "__main__":  # the helper: compile what the parent sends on stdin
-    compile_callees(pickle.loads(sys.stdin.buffer.read()))
+    with fewer_collections():
+        compile_callees(pickle.loads(sys.stdin.buffer.read()))
