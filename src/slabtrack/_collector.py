@@ -19,7 +19,8 @@ surviving into the oldest generation have grown by a quarter).  Cyclic garbage t
 through two collections waits longer: measured, 45 isolation figures drawn in one process
 after these imports peaked at 335 MB against 296 MB with the default (no full collection
 against 10).  What it saves, measured alternately 8 times each: 1.72 -> 1.52 s of a second
-`slabtrack run`, 2.55 -> 2.20 s of `slabtrack isolation --no-passby`.  Collecting the oldest
+`slabtrack run`, 2.55 -> 2.20 s of `slabtrack isolation --no-passby`; and of a first
+`slabtrack run` (4 times), 10.6 -> 9.9 s by the compile's share alone.  Collecting the oldest
 generation every second collection of the middle one (about 440 000 allocations) kept less
 of it (1.66 and 2.33 s)."""
 
