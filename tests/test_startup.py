@@ -305,10 +305,15 @@ records = event.RecordingListener()
 event.register("numba:compile", records)
 cfg = slabtrack.load_config(preset="paper").with_updates(
     {"track.length": 40.0, "vehicle.start_position": 2.0, "solver.duration": 0.002})
-signatures, thresholds = [], [gc.get_threshold()]
+signatures, thresholds, given = [], [gc.get_threshold()], []
 original = driver.compile_on_two_cores
-driver.compile_on_two_cores = lambda args: signatures.extend(warm.callee_signatures(args)) \
-    or thresholds.append(gc.get_threshold()) or original(args)
+driver.compile_on_two_cores = lambda args, helper: signatures.extend(
+    warm.callee_signatures(args)) or thresholds.append(gc.get_threshold()) or given.append(
+    helper is not None and helper.poll() is None) or original(args, helper)
+spare = driver.Simulation(cfg)  # never run: its helper ends with it
+spare_helper = spare.helper
+del spare
+gc.collect()
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")
     slabtrack.simulate(cfg)
@@ -325,7 +330,10 @@ for _, ev in records.buffer:  # the functions compiled here, and those inside th
         depth -= depth > 0
 print(json.dumps({"inside": inside, "compiled": compiled,
                   "helper": [name for _, name, _ in signatures[0]],
-                  "here": [name for _, name, _ in signatures[1]], "thresholds": thresholds}))
+                  "here": [name for _, name, _ in signatures[1]], "thresholds": thresholds,
+                  "helper_given": given, "spare_started": spare_helper is not None,
+                  "spare_ended": spare_helper is not None and spare_helper.poll() is not None,
+                  "cores": warm._cores()}))
 """
 
 
@@ -349,6 +357,11 @@ def test_the_first_run_compiles_the_loops_callees_beforehand_half_in_a_helper(tm
 
     before, compiling, after = out["thresholds"]
     assert compiling == list(THRESHOLDS) != before == after
+    # the helper was started with the run's setup and was running when given its work; a
+    # run set up and never advanced stopped its own when it went
+    two = out["cores"] > 1  # on one core there is no helper
+    assert out["helper_given"] == [two]
+    assert out["spare_started"] == out["spare_ended"] == two
 
 
 def test_the_cache_probe_sees_the_compiled_loop():

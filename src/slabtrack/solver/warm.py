@@ -6,7 +6,9 @@ functions, each compiled and cached on its own before the loop that calls them, 
 second process can compile some of them while this one compiles the others: the
 recorder of the moments from element equilibrium (a third of the callees' work) goes to a helper
 process, the band solves, the contact and the other recorder are compiled here, and the
-step loop itself, compiled last, finds them all in the cache.
+step loop itself, compiled last, finds them all in the cache.  The helper is started with
+the run's setup (:func:`start_helper`), so that its own start, numba's import, is done by
+the time its work is known.
 
 Each callee is compiled for the argument types the step loop calls it with, read here
 from the loop's own arguments (:func:`callee_signatures`).  Should one of them not be the
@@ -77,25 +79,39 @@ def compile_callees(signatures: list) -> None:
             continue
 
 
-def compile_on_two_cores(args: tuple) -> None:
-    """Compile the step loop's callees for ``args``, half in a helper process when this
-    process may use two cores; the step loop's first call then compiles only itself.
+def start_helper() -> subprocess.Popen | None:
+    """The helper process, started now, before its work is known: it imports numba while
+    this process sets the run up, then waits for the signatures
+    :func:`compile_on_two_cores` gives it.  None on one core or where it cannot be started.
+    One never given work ends when this process ends (its input closes) or at
+    :func:`stop_helper`."""
+    if _cores() <= 1:
+        return None
+    try:
+        return subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+    except Exception:  # noqa: BLE001 - no second process: all of it here
+        return None
+
+
+def compile_on_two_cores(args: tuple, process: subprocess.Popen | None = None) -> None:
+    """Compile the step loop's callees for ``args``, half in the helper ``process`` (one
+    :func:`start_helper` gave, or a new one); the step loop's first call then compiles only
+    itself.
 
     The two processes compile disjoint sets of functions (they share only a few small
     ones, with the same argument types, which numba's cache writes the same way twice).
     The helper is stopped on any exit from here, an interrupt included.
     """
     helper, here = callee_signatures(args)
-    process = None
-    if _cores() > 1:
+    process = process if process is not None else start_helper()
+    if process is not None:
         try:
             message = pickle.dumps(helper)
-            process = subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
-                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             with process.stdin:
                 process.stdin.write(message)
-        except Exception:  # noqa: BLE001 - no second process (or it died): all of it here
-            _stop(process)
+        except Exception:  # noqa: BLE001 - the helper died: all of it here
+            stop_helper(process)
             process = None
     try:
         compile_callees(here if process is not None else helper + here)
@@ -104,7 +120,7 @@ def compile_on_two_cores(args: tuple) -> None:
     except subprocess.TimeoutExpired:
         pass  # the step loop compiles what the helper has not cached
     finally:
-        _stop(process)
+        stop_helper(process)
 
 
 def _cores() -> int:
@@ -114,13 +130,14 @@ def _cores() -> int:
     return os.cpu_count() or 1
 
 
-def _stop(process: subprocess.Popen | None) -> None:
+def stop_helper(process: subprocess.Popen | None) -> None:
     """End ``process`` if it still runs, and reap it."""
     if process is not None and process.poll() is None:
         process.kill()
         process.wait()
 
 
-if __name__ == "__main__":  # the helper: compile what the parent sends on stdin
+if __name__ == "__main__":  # the helper: compile what the parent sends on stdin (if any)
+    work = sys.stdin.buffer.read()
     with fewer_collections():
-        compile_callees(pickle.loads(sys.stdin.buffer.read()))
+        compile_callees(pickle.loads(work) if work else [])
