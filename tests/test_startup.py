@@ -305,15 +305,13 @@ records = event.RecordingListener()
 event.register("numba:compile", records)
 cfg = slabtrack.load_config(preset="paper").with_updates(
     {"track.length": 40.0, "vehicle.start_position": 2.0, "solver.duration": 0.002})
-signatures, thresholds, given = [], [gc.get_threshold()], []
-original = driver.compile_on_two_cores
-driver.compile_on_two_cores = lambda args, helper: signatures.extend(
-    warm.callee_signatures(args)) or thresholds.append(gc.get_threshold()) or given.append(
-    helper is not None and helper.poll() is None) or original(args, helper)
-spare = driver.Simulation(cfg)  # never run: its helper ends with it
-spare_helper = spare.helper
-del spare
-gc.collect()
+signatures, thresholds, waiting, started = [], [gc.get_threshold()], [], []
+original, start = driver.compile_on_two_cores, warm._start_helper
+driver.compile_on_two_cores = lambda args: signatures.extend(
+    warm.callee_signatures(args)) or thresholds.append(gc.get_threshold()) or waiting.append(
+    warm._waiting is not None and warm._waiting.poll() is None) or original(args)
+warm._start_helper = lambda: (lambda p: started.append(p is not None) or p)(start())
+driver.Simulation(cfg)  # set up, never run: the helper it started waits for the next
 with warnings.catch_warnings():
     warnings.simplefilter("ignore")
     slabtrack.simulate(cfg)
@@ -331,8 +329,7 @@ for _, ev in records.buffer:  # the functions compiled here, and those inside th
 print(json.dumps({"inside": inside, "compiled": compiled,
                   "helper": [name for _, name, _ in signatures[0]],
                   "here": [name for _, name, _ in signatures[1]], "thresholds": thresholds,
-                  "helper_given": given, "spare_started": spare_helper is not None,
-                  "spare_ended": spare_helper is not None and spare_helper.poll() is not None,
+                  "waiting": waiting, "started": started, "left": warm._waiting is not None,
                   "cores": warm._cores()}))
 """
 
@@ -340,28 +337,31 @@ print(json.dumps({"inside": inside, "compiled": compiled,
 def test_the_first_run_compiles_the_loops_callees_beforehand_half_in_a_helper(tmp_path):
     """With an empty cache (numba compiles everything), the callees of the step loop are
     compiled for exactly the argument types the loop calls them with: the loop's own
-    compile compiles none of them again, and the helper's share is not compiled in this
-    process at all (it comes from the cache the helper wrote).  A changed call in the
-    loop that :func:`slabtrack.solver.warm.callee_signatures` does not follow fails here."""
+    compile compiles none of them again, and on two cores the helper's share is not
+    compiled in this process at all (it comes from the cache the helper wrote).  A changed
+    call in the loop that :func:`slabtrack.solver.warm.callee_signatures` does not follow
+    fails here."""
     env = {**os.environ, "PYTHONPATH": str(SRC), "NUMBA_CACHE_DIR": str(tmp_path)}
     proc = subprocess.run([sys.executable, "-c", _COLD_COMPILE], capture_output=True,
-                          text=True, env=env)  # fmt: skip
+                          text=True, env=env, timeout=300)  # fmt: skip
     assert proc.returncode == 0, proc.stderr
     out = json.loads(proc.stdout.splitlines()[-1])
+    two = out["cores"] > 1  # on one core there is no helper: all of it is compiled here
     assert "run_steps" in out["compiled"]  # the cache was empty: this was a first run
     assert out["helper"] and out["here"]
     assert not set(out["helper"] + out["here"]) & set(out["inside"]), out["inside"]
-    assert not set(out["helper"]) & set(out["compiled"]), out["compiled"]
+    if two:
+        assert not set(out["helper"]) & set(out["compiled"]), out["compiled"]
     # the compile ran with fewer collections, and the caller's thresholds came back
     from slabtrack._collector import THRESHOLDS
 
     before, compiling, after = out["thresholds"]
     assert compiling == list(THRESHOLDS) != before == after
-    # the helper was started with the run's setup and was running when given its work; a
-    # run set up and never advanced stopped its own when it went
-    two = out["cores"] > 1  # on one core there is no helper
-    assert out["helper_given"] == [two]
-    assert out["spare_started"] == out["spare_ended"] == two
+    # the helper was started with the first run's setup and was waiting, running, when the
+    # compile began; the second run's setup started none, and the compile took it
+    assert out["waiting"] == [two]
+    assert out["started"] == [True] if two else not any(out["started"])
+    assert not out["left"]
 
 
 def test_the_cache_probe_sees_the_compiled_loop():
@@ -399,3 +399,33 @@ def test_the_command_runs_with_the_collectors_thresholds_and_restores_the_caller
     assert exc.value.code == 3
     assert seen == [_collector.THRESHOLDS] != [before]
     assert gc.get_threshold() == before
+
+
+def test_overlapping_blocks_in_two_threads_give_the_callers_thresholds_back():
+    """The thresholds are the process's: blocks that overlap in two threads, the first
+    to enter leaving first, keep THRESHOLDS until the last leaves, then restore the
+    caller's (a worker running cases in threads)."""
+    import gc
+    import threading
+
+    from slabtrack._collector import THRESHOLDS, fewer_collections
+
+    before = gc.get_threshold()
+    b_inside, a_left = threading.Event(), threading.Event()
+    seen = {}
+
+    def b() -> None:
+        with fewer_collections():
+            b_inside.set()
+            a_left.wait(10)
+            seen["b after a left"] = gc.get_threshold()
+
+    thread = threading.Thread(target=b)
+    with fewer_collections():
+        thread.start()
+        b_inside.wait(10)
+    seen["a left"] = gc.get_threshold()
+    a_left.set()
+    thread.join(10)
+    assert seen == {"a left": THRESHOLDS, "b after a left": THRESHOLDS}
+    assert gc.get_threshold() == before != THRESHOLDS

@@ -5,6 +5,7 @@ lowering)."""
 from __future__ import annotations
 
 import gc
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -27,10 +28,24 @@ of it (1.66 and 2.33 s)."""
 
 @contextmanager
 def fewer_collections() -> Iterator[None]:
-    """The collector at :data:`THRESHOLDS` inside the block, at the caller's outside."""
-    previous = gc.get_threshold()
-    gc.set_threshold(*THRESHOLDS)
+    """The collector at :data:`THRESHOLDS` inside the block, at the caller's outside.  The
+    thresholds are the process's: with blocks in several threads, the first to enter saves
+    the caller's and the last to leave restores them."""
+    global _inside, _saved
+    with _lock:
+        if _inside == 0:
+            _saved = gc.get_threshold()
+            gc.set_threshold(*THRESHOLDS)
+        _inside += 1
     try:
         yield
     finally:
-        gc.set_threshold(*previous)
+        with _lock:
+            _inside -= 1
+            if _inside == 0:
+                gc.set_threshold(*_saved)
+
+
+_lock = threading.Lock()
+_inside = 0  # blocks open, in all threads
+_saved = gc.get_threshold()  # the caller's thresholds, while a block is open

@@ -8,9 +8,7 @@ callback can report and an interrupt (Ctrl-C) keeps every finished step.
 
 from __future__ import annotations
 
-import subprocess
 import time
-import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -37,7 +35,7 @@ from slabtrack.solver.setup import (
     vehicle_arguments,
 )
 from slabtrack.solver.static import static_equilibrium
-from slabtrack.solver.warm import compile_on_two_cores, start_helper, stop_helper
+from slabtrack.solver.warm import compile_on_two_cores, get_ready
 from slabtrack.status import Code, message
 from slabtrack.track import TrackModel, assemble_track
 from slabtrack.vehicle import VehicleModel, build_vehicle
@@ -51,25 +49,15 @@ def _compiles(kernel: Callable) -> bool:
     return kernel is run_steps and not run_steps.overloads and not compiled_and_cached()
 
 
-def _early_helper(sim: Simulation) -> subprocess.Popen | None:
-    """The compile's helper process (:func:`slabtrack.solver.warm.start_helper`) when
-    ``sim``'s first call will compile the step loop, else None; stopped with ``sim`` if
-    that call never comes."""
-    helper = start_helper() if _compiles(sim.kernel) else None
-    weakref.finalize(sim, stop_helper, helper)
-    return helper
-
-
-def _run(kernel: Callable, args: tuple, helper: subprocess.Popen | None) -> tuple[int, int]:
+def _run(kernel: Callable, args: tuple) -> tuple[int, int]:
     """``kernel(*args)``.  The first run after an install compiles the step loop first, on
-    two cores (:mod:`slabtrack.solver.warm`: ``helper`` is the second, started with the
-    run's setup), with the collector running less often
+    two cores (:mod:`slabtrack.solver.warm`; the second process was started with the run's
+    setup), with the collector running less often
     (:func:`slabtrack._collector.fewer_collections`: numba's compile makes many objects)."""
     if not _compiles(kernel):
-        stop_helper(helper)  # another run compiled the loop meanwhile
         return kernel(*args)
     with fewer_collections():
-        compile_on_two_cores(args, helper)
+        compile_on_two_cores(args)
         return kernel(*args)
 
 
@@ -150,7 +138,8 @@ class Simulation:
         self.started = time.perf_counter()
         self.cfg = cfg
         self.kernel = run_steps if cfg.solver.backend == "numba" else run_steps.py_func
-        self.helper = _early_helper(self)  # numba loads in it while the run is set up
+        if _compiles(self.kernel):
+            get_ready()  # the compile's second process: numba loads in it during the setup
         self.track = track = assemble_track(cfg)
         self.vehicle = vehicle = build_vehicle(cfg) if cfg.vehicle.model != "moving_load" else None
         self.dt = dt = cfg.solver.time_step
@@ -242,8 +231,7 @@ class Simulation:
                           delta=self.delta)  # fmt: skip
         args = (self.steps_done, count, self.track_args, self.motion, self.vehicle_args,
                 contact, self.state, self.recorder, self.moments)  # fmt: skip
-        helper, self.helper = self.helper, None
-        code, steps = _run(self.kernel, args, helper)
+        code, steps = _run(self.kernel, args)
         self.solver_time += time.perf_counter() - started
         self.steps_done += steps
         if code != Code.COMPLETE:

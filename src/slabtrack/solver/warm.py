@@ -7,7 +7,7 @@ second process can compile some of them while this one compiles the others: the
 recorder of the moments from element equilibrium (a third of the callees' work) goes to a helper
 process, the band solves, the contact and the other recorder are compiled here, and the
 step loop itself, compiled last, finds them all in the cache.  The helper is started with
-the run's setup (:func:`start_helper`), so that its own start, numba's import, is done by
+the run's setup (:func:`get_ready`), so that its own start, numba's import, is done by
 the time its work is known.
 
 Each callee is compiled for the argument types the step loop calls it with, read here
@@ -19,10 +19,13 @@ only.
 
 from __future__ import annotations
 
+import atexit
 import os
 import pickle
 import subprocess
 import sys
+import threading
+from contextlib import suppress
 from importlib import import_module
 
 import numpy as np
@@ -79,41 +82,41 @@ def compile_callees(signatures: list) -> None:
             continue
 
 
-def start_helper() -> subprocess.Popen | None:
-    """The helper process, started now, before its work is known: it imports numba while
-    this process sets the run up, then waits for the signatures
-    :func:`compile_on_two_cores` gives it.  None on one core or where it cannot be started.
-    One never given work ends when this process ends (its input closes) or at
-    :func:`stop_helper`."""
-    if _cores() <= 1:
-        return None
-    try:
-        return subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
-                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
-    except Exception:  # noqa: BLE001 - no second process: all of it here
-        return None
+def get_ready() -> None:
+    """Start the helper process now, before its work is known, unless one is waiting
+    already: it imports numba while this process sets the run up, and the next
+    :func:`compile_on_two_cores` gives it its work.  At most one waits per process; one
+    never given work is stopped when this process ends."""
+    global _waiting
+    with _lock:
+        if _waiting is None or _waiting.poll() is not None:
+            _waiting = _start_helper()
 
 
-def compile_on_two_cores(args: tuple, process: subprocess.Popen | None = None) -> None:
-    """Compile the step loop's callees for ``args``, half in the helper ``process`` (one
-    :func:`start_helper` gave, or a new one); the step loop's first call then compiles only
+def compile_on_two_cores(args: tuple) -> None:
+    """Compile the step loop's callees for ``args``, half in the helper process (the one
+    :func:`get_ready` started, or a new one); the step loop's first call then compiles only
     itself.
 
     The two processes compile disjoint sets of functions (they share only a few small
     ones, with the same argument types, which numba's cache writes the same way twice).
     The helper is stopped on any exit from here, an interrupt included.
     """
+    global _waiting
     helper, here = callee_signatures(args)
-    process = process if process is not None else start_helper()
-    if process is not None:
-        try:
-            message = pickle.dumps(helper)
-            with process.stdin:
-                process.stdin.write(message)
-        except Exception:  # noqa: BLE001 - the helper died: all of it here
-            stop_helper(process)
-            process = None
+    with _lock:
+        process, _waiting = _waiting, None
     try:
+        if process is None or process.poll() is not None:
+            process = _start_helper()
+        if process is not None:
+            try:
+                message = pickle.dumps(helper)
+                with process.stdin:
+                    process.stdin.write(message)
+            except Exception:  # noqa: BLE001 - the helper died: all of it here
+                stop_helper(process)
+                process = None
         compile_callees(here if process is not None else helper + here)
         if process is not None:
             process.wait(timeout=HELPER_TIMEOUT)
@@ -121,6 +124,24 @@ def compile_on_two_cores(args: tuple, process: subprocess.Popen | None = None) -
         pass  # the step loop compiles what the helper has not cached
     finally:
         stop_helper(process)
+
+
+_waiting: subprocess.Popen | None = None
+"""The helper :func:`get_ready` started, until a compile takes it."""
+
+_lock = threading.Lock()
+
+
+def _start_helper() -> subprocess.Popen | None:
+    """A new helper process (None on one core or where it cannot be started): it reads
+    its work from its input, to the end, and compiles it."""
+    if _cores() <= 1:
+        return None
+    try:
+        return subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)  # fmt: skip
+    except Exception:  # noqa: BLE001 - no second process: all of it here
+        return None
 
 
 def _cores() -> int:
@@ -131,10 +152,21 @@ def _cores() -> int:
 
 
 def stop_helper(process: subprocess.Popen | None) -> None:
-    """End ``process`` if it still runs, and reap it."""
-    if process is not None and process.poll() is None:
+    """End ``process`` if it still runs, reap it and close its input."""
+    if process is None:
+        return
+    if process.poll() is None:
         process.kill()
         process.wait()
+    if process.stdin is not None and not process.stdin.closed:
+        with suppress(OSError):
+            process.stdin.close()
+
+
+@atexit.register
+def _stop_waiting() -> None:
+    """At this process's end: the helper no compile took."""
+    stop_helper(_waiting)
 
 
 if __name__ == "__main__":  # the helper: compile what the parent sends on stdin (if any)
