@@ -107,6 +107,29 @@ def _coupling(cfg: SimulationConfig, layer: str, shape: np.ndarray, width: int) 
     return g
 
 
+def _support_couplings(el: ElementMatrices, stretches, le: float,  # noqa: ANN001
+                       width: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # fmt: skip
+    """Per discrete support, in :attr:`ElementMatrices.support_columns` order: its
+    layer's elongation vector ``g`` (supports, width) at it (:func:`_coupling`), its
+    stiffness and damping times its spacing (supports, 2: the reaction is
+    ``coef . (g . u, g . v)``), and how it joins the rail and the slab (supports, 2: +1 on
+    the beam above, -1 on the one below, 0 where not joined)."""
+    _, _, at, layer_of, spacing, stretch_of = el.support_columns
+    g = np.zeros((len(at), width))
+    coef = np.zeros((len(at), 2))
+    joins = np.zeros((len(at), 2))
+    for layer, index in set(zip(layer_of.tolist(), stretch_of.tolist(), strict=True)):
+        rows = (layer_of == layer) & (stretch_of == index)
+        part = stretches[index].config
+        g[rows] = _coupling(part, layer, hermite_shape(at[rows] / le, le).T, width)
+        for kind, value in enumerate(layer_coefficients(part, layer)):
+            coef[rows, kind] = value * spacing[rows]
+        for beam, sign in zip(layers(part)[layer], (1.0, -1.0), strict=True):
+            if beam in ("rail", "slab"):
+                joins[rows, 0 if beam == "rail" else 1] = sign
+    return g, coef, joins
+
+
 def _stretch_of(track: TrackModel) -> tuple[tuple[Stretch, ...], np.ndarray]:
     """The stretches of the track and the stretch of each element."""
     stretches = track.stretches
@@ -271,7 +294,7 @@ def _add_supports_behind(weights, el, element, local, stretches, le):  # noqa: A
     columns = el.support_columns
     if columns is None:
         return
-    of_element, _, s_at, s_layer, s_spacing, s_stretch = columns
+    of_element, s_at = columns[0], columns[2]
     count = np.bincount(of_element, minlength=el.dofs.shape[0])
     per = count[element]  # supports in each point's element
     point = np.repeat(np.arange(len(element)), per)
@@ -281,26 +304,11 @@ def _add_supports_behind(weights, el, element, local, stretches, le):  # noqa: A
     point, k = point[behind], k[behind]
     if not len(point):
         return
-    at, layer_of, spacing, stretch_of = s_at[k], s_layer[k], s_spacing[k], s_stretch[k]
-    arm = local[point] - at
-    width = weights.shape[-1]
-    g = np.zeros((len(point), width))
-    # per pair and (rail/slab, u/v): sign * coefficient * spacing, zero where not joined
-    factor = np.zeros((len(point), 2, 2))
-    for layer, index in set(zip(layer_of.tolist(), stretch_of.tolist(), strict=True)):
-        rows = (layer_of == layer) & (stretch_of == index)
-        part = stretches[index].config
-        g[rows] = _coupling(part, layer, hermite_shape(at[rows] / le, le).T, width)
-        stiff, damp = layer_coefficients(part, layer)
-        above, below = layers(part)[layer]
-        for beam, sign in ((above, 1.0), (below, -1.0)):
-            if beam in ("rail", "slab"):
-                b = 0 if beam == "rail" else 1
-                factor[rows, b, 0] = sign * stiff * spacing[rows]
-                factor[rows, b, 1] = sign * damp * spacing[rows]
-    for b in range(2):
-        for kind in range(2):
-            c = factor[:, b, kind]
+    arm = local[point] - s_at[k]
+    g, coef, joins = (a[k] for a in _support_couplings(el, stretches, le, weights.shape[-1]))
+    for b in range(2):  # rail, slab
+        for kind in range(2):  # u, v: sign * coefficient * spacing, zero where not joined
+            c = joins[:, b] * coef[:, kind]
             np.add.at(weights[:, b, kind], point, (c * arm)[:, None] * g)
             np.add.at(weights[:, 2 + b, kind], point, c[:, None] * g)
 
@@ -445,20 +453,14 @@ def moving_point_operators(
     n_sup = max(1, max(len(s) for s in el.supports))
     sup_a = np.full((n_el, n_sup), np.inf)
     sup_g = np.zeros((n_el, n_sup, 3, width))
-    columns = el.support_columns
-    if columns is not None:
-        element, slot, at, layer_of, spacing, stretch_of = columns
-        for layer, index in set(zip(layer_of.tolist(), stretch_of.tolist(), strict=True)):
-            part = stretches[index].config
-            if layers(part)[layer][0] != "rail":
-                continue
-            rows = (layer_of == layer) & (stretch_of == index)
-            e, j = element[rows], slot[rows]
-            g = _coupling(part, layer, hermite_shape(at[rows] / le, le).T, width)
-            stiff, damp = layer_coefficients(part, layer)
-            sup_a[e, j] = at[rows]
-            sup_g[e, j, 0] = (stiff * spacing[rows])[:, None] * g
-            sup_g[e, j, 1] = (damp * spacing[rows])[:, None] * g
+    if el.support_columns is not None:
+        element, slot, at = el.support_columns[:3]
+        g, coef, joins = _support_couplings(el, stretches, le, width)
+        rows = joins[:, 0] > 0  # the supports under the rail (the rail above their layer)
+        e, j = element[rows], slot[rows]
+        sup_a[e, j] = at[rows]
+        sup_g[e, j, 0] = coef[rows, 0, None] * g[rows]
+        sup_g[e, j, 1] = coef[rows, 1, None] * g[rows]
     return MovingPointOperators(el.dofs, full, np.arange(n_el), sup_a, sup_g)
 
 
