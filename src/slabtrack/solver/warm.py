@@ -89,8 +89,7 @@ def get_ready() -> None:
     never given work is stopped when this process ends."""
     global _waiting
     with _lock:
-        if _waiting is None or _waiting.poll() is not None:
-            _waiting = _start_helper()
+        _waiting = _running_or_new(_waiting)
 
 
 def compile_on_two_cores(args: tuple) -> None:
@@ -107,8 +106,7 @@ def compile_on_two_cores(args: tuple) -> None:
     with _lock:
         process, _waiting = _waiting, None
     try:
-        if process is None or process.poll() is not None:
-            process = _start_helper()
+        process = _running_or_new(process)
         if process is not None:
             try:
                 message = pickle.dumps(helper)
@@ -130,6 +128,15 @@ _waiting: subprocess.Popen | None = None
 """The helper :func:`get_ready` started, until a compile takes it."""
 
 _lock = threading.Lock()
+
+
+def _running_or_new(process: subprocess.Popen | None) -> subprocess.Popen | None:
+    """``process`` while it runs; else a new helper, the ended one reaped and its input
+    closed."""
+    if process is not None and process.poll() is None:
+        return process
+    stop_helper(process)
+    return _start_helper()
 
 
 def _start_helper() -> subprocess.Popen | None:
