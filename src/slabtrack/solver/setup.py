@@ -146,8 +146,9 @@ def moment_recorder(cfg: SimulationConfig, track: TrackModel, n_samples: int, n_
     node_dofs = np.take_along_axis(node_dofs, order, axis=1)
     node_w = np.take_along_axis(nodes.weights[:, :2], order[:, None, None, :], axis=3)
     width = node_dofs.shape[1]  # 8, or 12 on a beam invert
-    first, which = _distinct_rows(node_w.reshape(len(node_dofs), 6, width))
-    table = np.ascontiguousarray(node_w.reshape(len(node_dofs), 6, width)[first])
+    weights = node_w.reshape(len(node_dofs), 6, width)
+    first, which = _distinct_rows(weights)
+    table = np.ascontiguousarray(weights[first])
     consecutive = np.all(node_dofs == node_dofs[:, :1] + np.arange(width), axis=1)
     base = np.where(consecutive, node_dofs[:, 0], -1)
     of_element = -np.ones((track.n_elements, 2), dtype=np.int64)
