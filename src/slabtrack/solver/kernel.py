@@ -237,21 +237,6 @@ def _foundation_force(u, v, found_k, found_c, n):  # noqa: ANN001, ANN202
 
 
 @njit(cache=True)
-def work_arrays(size, n, nw, n_loads, nd, nz):  # noqa: ANN001, ANN201
-    """The step loop's work arrays, zeroed: ``size`` the state vectors' length, ``n`` the
-    free DOFs, ``nw`` the wheelsets, ``n_loads`` the moving loads, ``nd`` one vehicle's
-    DOFs, ``nz`` the train's.  A function of its own, compiled (and cached) with the loop's
-    other callees: allocated in the loop, numba compiles its ``np.zeros`` for each of the
-    loop's first compiles anew."""
-    m = max(nw, 1)
-    return (np.zeros(size), np.zeros(size), np.zeros((nw, n + 1)), np.zeros((nw, nw)),
-            np.zeros(nw), np.zeros(nw), np.zeros((m, m)), np.zeros(m), np.zeros(m),
-            np.zeros(BEAM_DOFS), np.zeros(nd), np.zeros(nd), np.zeros(nz),
-            np.zeros(2 * n_loads + nw, dtype=np.int64), np.zeros(nw, dtype=np.int64),
-            np.zeros(nw, dtype=np.int64), np.zeros(BEAM_DOFS, dtype=np.int64))  # fmt: skip
-
-
-@njit(cache=True)
 def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recorder, moments):  # noqa: ANN001, ANN201, E501
     """Advance the coupled system ``n_steps`` steps from global step ``first_step``.
 
@@ -285,8 +270,23 @@ def run_steps(first_step, n_steps, track, motion, vehicle, contact, state, recor
     nd = veh_m.shape[1]  # DOFs of one vehicle
     nwv = wheel_local.shape[0]  # wheelsets of one vehicle
     n_veh = z.shape[0] // nd
-    (rhs, extra, ys, comp, delta0, force, work_j, work_r, trial, shape, vrhs, vtilde, vfree,
-     touched, starts, ends, wdofs) = work_arrays(size, n, nw, load_x0.shape[0], nd, z.shape[0])
+    rhs = np.zeros(size)
+    extra = np.zeros(size)
+    touched = np.zeros(2 * load_x0.shape[0] + nw, dtype=np.int64)
+    ys = np.zeros((nw, n + 1))
+    starts = np.zeros(nw, dtype=np.int64)
+    ends = np.zeros(nw, dtype=np.int64)
+    wdofs = np.zeros(BEAM_DOFS, dtype=np.int64)
+    comp = np.zeros((nw, nw))
+    delta0 = np.zeros(nw)
+    force = np.zeros(nw)
+    work_j = np.zeros((max(nw, 1), max(nw, 1)))
+    work_r = np.zeros(max(nw, 1))
+    trial = np.zeros(max(nw, 1))
+    shape = np.zeros(BEAM_DOFS)
+    vrhs = np.zeros(nd)
+    vtilde = np.zeros(nd)
+    vfree = np.zeros(z.shape[0])
     for k in range(nw):
         force[k] = contact_force(delta[k], coef)
     if first_step == 0:

@@ -51,7 +51,6 @@ def callee_signatures(args: tuple) -> tuple[list, list]:
         ("slabtrack.solver.recording", "record_moments",
          (state_t, vector, f8, f8, typeof(motion), typeof(moments),
           typeof(recorder.deflection_idx), typeof(recorder.envelope), i8, flag)),
-        ("slabtrack.solver.kernel", "work_arrays", (types.intp,) * 6),
     ]  # fmt: skip
     here = [
         ("slabtrack.solver.recording", "record_state",
@@ -181,6 +180,6 @@ if __name__ == "__main__":  # the helper: compile what the parent sends on stdin
     work = sys.stdin.buffer.read()
     with fewer_collections():
         compile_callees(pickle.loads(work) if work else [])
-    # its work is in numba's cache, each file written whole: the parent waits for this
-    # process's end, and the interpreter's own (numba's and LLVM's) took 0.3 s more
+    # its work is in numba's cache, each file written whole; the parent waits for this
+    # process's end, which the interpreter's own shutdown (numba's, LLVM's) delayed 0.3 s
     os._exit(0)
