@@ -1,5 +1,6 @@
 """Parameter studies on a real dask.distributed LocalCluster (issue 4)."""
 
+import contextlib
 import json
 import os
 import signal
@@ -192,6 +193,38 @@ def test_completed_records_survive(tmp_path):
     assert not stale.exists()
     for case in study.cases:
         assert studies.read_record(out, case)["status"] == "ok"  # complete, verified
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return True
+
+
+@pytest.mark.parametrize("fails", [False, True])
+def test_a_local_cluster_closed_behind_its_study_is_closed_when_waited_for(fails):
+    """``close_behind``: after a normal exit the LocalCluster closes in a thread while the
+    caller goes on, and ``wait_closed`` returns once its worker processes are gone; after
+    an error it is closed, its workers gone, before the error goes on."""
+    from slabtrack.studies import cluster
+
+    assert cluster.wait_closed(timeout=60)  # those of earlier tests' studies
+    with contextlib.suppress(ZeroDivisionError):
+        with cluster.dask_client(None, 1, close_behind=True) as client:
+            pids = list(client.run(os.getpid).values())
+            assert pids and all(map(_alive, pids))
+            if fails:
+                raise ZeroDivisionError
+    if fails:
+        assert not cluster._closing  # closed already, not behind
+        assert not any(map(_alive, pids))
+    else:
+        assert len(cluster._closing) == 1
+    assert cluster.wait_closed(timeout=60)
+    assert not cluster._closing
+    assert not any(map(_alive, pids))
 
 
 def test_a_second_cluster_on_the_machine_starts_quietly():

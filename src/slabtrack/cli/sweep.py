@@ -50,7 +50,7 @@ def sweep_command(
 ) -> None:
     """Run a parameter study on Dask; re-running finishes what is missing."""
     from slabtrack.studies import load_study, run_study, write_outputs
-    from slabtrack.studies.cluster import SchedulerError, scheduler_address
+    from slabtrack.studies.cluster import SchedulerError, scheduler_address, wait_closed
 
     if workers < 1:
         raise CliError(f"--workers = {workers}: must be at least 1")
@@ -101,6 +101,7 @@ def sweep_command(
         f"wall ({included})"
     )
     console.out.print("wrote " + ", ".join(str(p) for p in paths.values()), markup=False)
+    wait_closed()  # the LocalCluster, closed while the outputs were written
     if summary["failed"]:
         raise CliError(f"{summary['failed']} case(s) failed: see {out_dir}/report.md", FAILED)
     if _state["signal"] is not None:  # arrived while the outputs were written

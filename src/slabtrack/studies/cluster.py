@@ -9,8 +9,9 @@ from __future__ import annotations
 
 import logging
 import re
+import threading
 from collections.abc import Iterator
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from typing import Any
 
 CONNECT_TIMEOUT = 5.0
@@ -78,6 +79,7 @@ def dask_client(
     *,
     connect_timeout: float = CONNECT_TIMEOUT,
     worker_timeout: float = WORKER_TIMEOUT,
+    close_behind: bool = False,
 ) -> Iterator[Any]:
     """A ``dask.distributed.Client``, closed (with its LocalCluster) on exit.
 
@@ -89,6 +91,11 @@ def dask_client(
         Worker processes of the LocalCluster.
     connect_timeout, worker_timeout : float
         Seconds to reach the scheduler, and to wait for its first worker.
+    close_behind : bool
+        On a normal exit, close the LocalCluster in a thread of its own while the caller
+        goes on (its worker processes take half a second to end); :func:`wait_closed`
+        waits for it, and so does this process before it ends.  After an error or an
+        interrupt it is closed before the exception goes on, as without it.
 
     Yields
     ------
@@ -105,6 +112,7 @@ def dask_client(
     from dask.distributed import Client, LocalCluster
 
     cluster = client = None
+    completed = False
     try:
         if scheduler is None:
             # ":0": the scheduler's HTTP server takes a free port; with None it still takes
@@ -148,8 +156,51 @@ def dask_client(
                     f"--worker-timeout sets the wait) [{type(exc).__name__}]"
                 ) from None
         yield client
+        completed = True
     finally:
         if client is not None:
             client.close()
         if cluster is not None:
+            if completed and close_behind:
+                _close_behind(cluster)
+            else:
+                cluster.close()
+
+
+_closing: list[threading.Thread] = []
+"""The LocalClusters being closed behind their study (:func:`dask_client`)."""
+
+
+def _close_behind(cluster: Any) -> None:
+    """Close ``cluster`` in a thread of its own: not a daemon, so that the interpreter
+    waits for it (and its worker processes) before it ends."""
+
+    def close() -> None:
+        with suppress(Exception):  # an ended cluster: nothing is left to close
             cluster.close()
+
+    thread = threading.Thread(target=close, name="slabtrack-close-cluster")
+    thread.start()
+    _closing[:] = [*(t for t in _closing if t.is_alive()), thread]
+
+
+def wait_closed(timeout: float | None = None) -> bool:
+    """Wait for the LocalClusters :func:`dask_client` closes behind their studies.
+
+    Parameters
+    ----------
+    timeout : float, optional
+        Seconds to wait for each; None waits until it is closed.
+
+    Returns
+    -------
+    bool
+        Whether every one is closed.
+    """
+    while _closing:
+        thread = _closing[0]
+        thread.join(timeout)
+        if thread.is_alive():
+            return False
+        _closing.pop(0)
+    return True

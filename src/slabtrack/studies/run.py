@@ -184,7 +184,9 @@ def run_study(
     Returns
     -------
     dict
-        ``computed``, ``skipped``, ``failed`` counts, ``seconds`` (cluster included),
+        ``computed``, ``skipped``, ``failed`` counts, ``seconds`` (the cluster's start
+        included; a LocalCluster is closed behind the study, while the caller goes on:
+        :func:`slabtrack.studies.cluster.wait_closed`),
         ``rejected``: one line per record that failed verification, and ``warnings``:
         each distinct warning of the cases computed, with the number of cases that
         gave it (each case's own are in its record).
@@ -229,7 +231,8 @@ def run_study(
             if worker_timeout is None else worker_timeout,
         }  # fmt: skip
         try:
-            with dask_cluster.dask_client(scheduler, workers, **timeouts) as client:
+            with dask_cluster.dask_client(scheduler, workers, close_behind=True,
+                                          **timeouts) as client:  # fmt: skip
                 futures = {
                     client.submit(run_case, json.dumps(c.config.model_dump(mode="json")),
                                   key=f"case-{c.digest}", pure=False): c
