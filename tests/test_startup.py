@@ -251,6 +251,50 @@ def test_sweep_says_what_its_wall_time_includes(options, computed, said, tmp_pat
     assert ("included" in out) == (computed > 0)
 
 
+@pytest.mark.parametrize("outputs_fail", [False, True])
+def test_sweep_waits_for_its_cluster_closed_behind_it(outputs_fail, tmp_path, capsys,
+                                                      monkeypatch):  # fmt: skip
+    """The LocalCluster closed behind the study (``studies.cluster.dask_client``) is waited
+    for before the command ends, also when its outputs cannot be written; a Ctrl-C in that
+    wait is held: the study is done and saved, and the command says so, with status 130."""
+    import signal
+    import time
+    from types import SimpleNamespace
+
+    from slabtrack import studies
+    from slabtrack.io.outputs import OutputError
+    from slabtrack.studies import cluster
+
+    closed = []
+
+    def close(timeout):  # noqa: ANN001, ANN202
+        time.sleep(0.2)  # the main thread is waiting for this one by now
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.1)
+        closed.append(timeout)
+
+    def run_study(*args, **kwargs):  # noqa: ANN002, ANN003, ANN202
+        cluster._close_behind(SimpleNamespace(close=close))
+        return {"computed": 2, "skipped": 0, "failed": 0, "warnings": {}}
+
+    def write_outputs(study, out):  # noqa: ANN001, ANN202
+        if outputs_fail:
+            raise OutputError("--out", out, "cannot be written")
+        return {"csv": out / "x.csv"}
+
+    monkeypatch.setattr(studies, "load_study", lambda path: SimpleNamespace(cases=[1, 2]))
+    monkeypatch.setattr(studies, "run_study", run_study)
+    monkeypatch.setattr(studies, "write_outputs", write_outputs)
+    code, out, err = run_cli(["sweep", "-q", "--out", str(tmp_path)], capsys, monkeypatch)
+    assert closed == [cluster.CLOSE_TIMEOUT] and not cluster._closing
+    assert code == (2 if outputs_fail else 130), err
+    assert "Traceback" not in err
+    if outputs_fail:
+        assert "cannot be written" in err
+    else:
+        assert "after the study; its results are saved" in err and "2 cases" in out
+
+
 def test_sweep_prints_each_distinct_warning_of_its_cases_once(tmp_path, capsys, monkeypatch):
     from types import SimpleNamespace
 

@@ -66,6 +66,10 @@ def test_sweep_on_localcluster_writes_table_dataset_figures_and_report(tmp_path)
     out = tmp_path / "out"
     summary = studies.run_study(study, out, workers=2)
     assert summary["computed"] == 8 and summary["failed"] == 0
+    from slabtrack.studies import cluster
+
+    assert cluster._closing  # its LocalCluster is closed behind it ...
+    assert cluster.wait_closed(timeout=60) and not cluster._closing  # ... and waited for
     # the workers' warnings come back counted, once per message, and stay in each case's
     # record: on the stiff bearings (110 MN/m^2) the wheels pass the nodes at v/l = 44 Hz,
     # below 2 x the track bounce frequency, one message per slab thickness (its own

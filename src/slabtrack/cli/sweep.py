@@ -50,7 +50,12 @@ def sweep_command(
 ) -> None:
     """Run a parameter study on Dask; re-running finishes what is missing."""
     from slabtrack.studies import load_study, run_study, write_outputs
-    from slabtrack.studies.cluster import SchedulerError, scheduler_address, wait_closed
+    from slabtrack.studies.cluster import (
+        CLOSE_WAIT,
+        SchedulerError,
+        scheduler_address,
+        wait_closed,
+    )
 
     if workers < 1:
         raise CliError(f"--workers = {workers}: must be at least 1")
@@ -85,23 +90,26 @@ def sweep_command(
         ) from None
     except SchedulerError as exc:
         raise CliError(str(exc), FAILED) from None
-    for line in _warning_lines(summary["warnings"], summary["computed"], out_dir):
-        console.err.print(line, markup=False, highlight=False)
-    with _Deferred():
-        paths = write_outputs(study, out_dir)
-    if not summary["computed"]:
-        included = "nothing to compute, so no cluster was started"
-    elif scheduler is None:
-        included = "cluster start included"
-    else:
-        included = "connection to the scheduler included"
-    console.out.print(
-        f"{len(study.cases)} cases: {summary['computed']} computed, {summary['skipped']} "
-        f"already done, {summary['failed']} failed; {time.perf_counter() - started:.1f} s "
-        f"wall ({included})"
-    )
-    console.out.print("wrote " + ", ".join(str(p) for p in paths.values()), markup=False)
-    wait_closed()  # the LocalCluster, closed while the outputs were written
+    try:
+        for line in _warning_lines(summary["warnings"], summary["computed"], out_dir):
+            console.err.print(line, markup=False, highlight=False)
+        with _Deferred():
+            paths = write_outputs(study, out_dir)
+        if not summary["computed"]:
+            included = "nothing to compute, so no cluster was started"
+        elif scheduler is None:
+            included = "cluster start included"
+        else:
+            included = "connection to the scheduler included"
+        console.out.print(
+            f"{len(study.cases)} cases: {summary['computed']} computed, {summary['skipped']} "
+            f"already done, {summary['failed']} failed; {time.perf_counter() - started:.1f} s "
+            f"wall ({included})"
+        )
+        console.out.print("wrote " + ", ".join(str(p) for p in paths.values()), markup=False)
+    finally:
+        with _Deferred():  # the LocalCluster, closed while the outputs were written
+            wait_closed(CLOSE_WAIT)
     if summary["failed"]:
         raise CliError(f"{summary['failed']} case(s) failed: see {out_dir}/report.md", FAILED)
     if _state["signal"] is not None:  # arrived while the outputs were written

@@ -10,8 +10,9 @@ from __future__ import annotations
 import logging
 import re
 import threading
+import time
 from collections.abc import Iterator
-from contextlib import contextmanager, suppress
+from contextlib import contextmanager
 from typing import Any
 
 CONNECT_TIMEOUT = 5.0
@@ -20,6 +21,15 @@ CONNECT_TIMEOUT = 5.0
 
 WORKER_TIMEOUT = 30.0
 """Seconds to wait for a scheduler's first worker before giving up."""
+
+
+CLOSE_WAIT = 30.0
+"""Seconds to wait for a LocalCluster closed behind its study (:func:`wait_closed`); its
+close gives up after :data:`CLOSE_TIMEOUT`."""
+
+
+CLOSE_TIMEOUT = 20.0
+"""Seconds a LocalCluster closed behind its study has to close."""
 
 
 SCHEMES = ("tcp", "tls", "ucx", "ws", "wss")
@@ -81,7 +91,7 @@ def dask_client(
     worker_timeout: float = WORKER_TIMEOUT,
     close_behind: bool = False,
 ) -> Iterator[Any]:
-    """A ``dask.distributed.Client``, closed (with its LocalCluster) on exit.
+    """A ``dask.distributed.Client``, closed (with its LocalCluster) on exit or behind it.
 
     Parameters
     ----------
@@ -94,8 +104,9 @@ def dask_client(
     close_behind : bool
         On a normal exit, close the LocalCluster in a thread of its own while the caller
         goes on (its worker processes take half a second to end); :func:`wait_closed`
-        waits for it, and so does this process before it ends.  After an error or an
-        interrupt it is closed before the exception goes on, as without it.
+        waits for it, and so does this process before it ends, and a LocalCluster started
+        here waits for those before it.  After an error or an interrupt it is closed
+        before the exception goes on, as without it.
 
     Yields
     ------
@@ -125,6 +136,7 @@ def dask_client(
             # faults, and two workers side by side ran each case 10 % slower (measured:
             # 36 Table 3 cases on 2 workers, 14.3 -> 12.8 s)
             untrimmed = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+            wait_closed(CLOSE_WAIT)  # an earlier study's workers, still ending: not two sets
             with dask.config.set(untrimmed):
                 cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                        dashboard_address=":0",
@@ -168,20 +180,29 @@ def dask_client(
 
 
 _closing: list[threading.Thread] = []
-"""The LocalClusters being closed behind their study (:func:`dask_client`)."""
+"""The threads closing LocalClusters behind their studies (:func:`dask_client`)."""
+
+_closing_lock = threading.Lock()
 
 
 def _close_behind(cluster: Any) -> None:
-    """Close ``cluster`` in a thread of its own: not a daemon, so that the interpreter
-    waits for it (and its worker processes) before it ends."""
+    """Close ``cluster`` in a thread of its own, not a daemon (the interpreter waits for it).
+
+    Its close gives up after :data:`CLOSE_TIMEOUT`; what goes wrong is logged at debug
+    level (its workers end with this process then, as Dask's own exit handler closes
+    what is left).
+    """
 
     def close() -> None:
-        with suppress(Exception):  # an ended cluster: nothing is left to close
-            cluster.close()
+        try:
+            cluster.close(timeout=CLOSE_TIMEOUT)
+        except Exception:  # noqa: BLE001 - the study is done; its workers end at exit
+            logging.getLogger(__name__).debug("closing the LocalCluster", exc_info=True)
 
     thread = threading.Thread(target=close, name="slabtrack-close-cluster")
-    thread.start()
-    _closing[:] = [*(t for t in _closing if t.is_alive()), thread]
+    with _closing_lock:
+        thread.start()
+        _closing[:] = [*(t for t in _closing if t.is_alive()), thread]
 
 
 def wait_closed(timeout: float | None = None) -> bool:
@@ -190,17 +211,18 @@ def wait_closed(timeout: float | None = None) -> bool:
     Parameters
     ----------
     timeout : float, optional
-        Seconds to wait for each; None waits until it is closed.
+        Seconds to wait for them all; None waits until they are closed.
 
     Returns
     -------
     bool
         Whether every one is closed.
     """
-    while _closing:
-        thread = _closing[0]
-        thread.join(timeout)
-        if thread.is_alive():
-            return False
-        _closing.pop(0)
-    return True
+    deadline = None if timeout is None else time.monotonic() + timeout
+    with _closing_lock:
+        threads = list(_closing)
+    for thread in threads:
+        thread.join(None if deadline is None else max(0.0, deadline - time.monotonic()))
+    with _closing_lock:
+        _closing[:] = [t for t in _closing if t.is_alive()]
+        return not _closing
