@@ -126,6 +126,7 @@ def dask_client(
     completed = False
     try:
         if scheduler is None:
+            wait_closed(CLOSE_WAIT)  # an earlier study's workers, still ending: not two sets
             # ":0": the scheduler's HTTP server takes a free port; with None it still takes
             # 8787 and warns when another study (or any cluster) holds it.  The workers'
             # logs are silenced up to CRITICAL: what goes wrong in a case is recorded with
@@ -136,7 +137,6 @@ def dask_client(
             # faults, and two workers side by side ran each case 10 % slower (measured:
             # 36 Table 3 cases on 2 workers, 14.3 -> 12.8 s)
             untrimmed = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
-            wait_closed(CLOSE_WAIT)  # an earlier study's workers, still ending: not two sets
             with dask.config.set(untrimmed):
                 cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                        dashboard_address=":0",
@@ -200,9 +200,9 @@ def _close_behind(cluster: Any) -> None:
             logging.getLogger(__name__).debug("closing the LocalCluster", exc_info=True)
 
     thread = threading.Thread(target=close, name="slabtrack-close-cluster")
-    with _closing_lock:
+    with _closing_lock:  # the ended ones go in wait_closed, before any new LocalCluster
         thread.start()
-        _closing[:] = [*(t for t in _closing if t.is_alive()), thread]
+        _closing.append(thread)
 
 
 def wait_closed(timeout: float | None = None) -> bool:
